@@ -1,0 +1,127 @@
+"""The event trace: the single source of truth for metrics, timelines and invariant checks.
+
+Every record is a plain tuple ``(tick, kind, name, data)``:
+
+- ``tick``: int, master-clock ticks (1.024 MHz) since the start of the run;
+- ``kind``: one of the strings in ``KINDS`` below;
+- ``name``: the subject (a job, task or interrupt name, an alarm code, ...);
+- ``data``: a tuple whose fields are named, per kind, in ``KINDS[kind].fields``.
+
+Records come out in non-decreasing tick order.  Two classes of record exist:
+
+- *summary* kinds are rare (a few per simulated second) and are always recorded, even with
+  tracing "off": the run summary is computed from them and from nothing else;
+- *detail* kinds (every dispatch, interrupt, task run, ...) are recorded only when detail
+  tracing is on.  With it off, the emit sites cost one attribute test each.
+
+A trace can be kept in memory (``records``) and/or streamed to a sink (a callable taking one
+record), which is how long runs keep bounded memory (see ``tloss.tracefile``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Kind:
+    """One record kind: its name, its data fields and whether it is a summary kind."""
+
+    name: str
+    fields: tuple[str, ...]
+    summary: bool
+    doc: str
+
+
+_K = [
+    # --- processor -------------------------------------------------------------------------------
+    Kind("hold", ("level", "job_id"), False,
+         "the processor holder changes to `name`: an interrupt (level 1, 'RUPT:T5'), a waitlist task "
+         "(level 1, 'TASK:READACCS'), the DAP jask (level 2, 'JASK:DAP'), a job (level 3, its name), "
+         "the Executive switching jobs (level 3, 'EXEC') or the idle loop (level 4, 'DUMMYJOB'); "
+         "job_id is the job's id at level 3, else -1"),
+    Kind("tloss", ("fraction",), True,
+         "the stolen fraction of processor time changes to `fraction` (a float, for display only)"),
+    Kind("inhint", ("job_id",), False, "the running job sets INHINT (interrupts held off)"),
+    Kind("relint", ("job_id",), False, "the running job releases INHINT"),
+    Kind("rupt", ("vector",), False, "an interrupt is taken (name = T3, T4, T5, T6, DOWN, KEY1, KEY2, RADAR)"),
+    Kind("rupt_end", ("vector",), False, "an interrupt's code ends (RESUME)"),
+    # --- executive -------------------------------------------------------------------------------
+    Kind("job_new", ("job_id", "coreset", "vac", "prio", "word"), True,
+         "NOVAC/FINDVAC created job `name` in core set `coreset` (vac = 1..5 or 0 for NOVAC) with "
+         "PRIO `prio` (octal number as int, e.g. 0o20) and full priority word `word`"),
+    Kind("dispatch", ("job_id", "prev_id", "how"), False,
+         "job `name` starts or resumes running; how = 'CHANG' (check point), 'PRIOCHNG', 'ENDOFJOB', "
+         "'JOBSLEEP', 'IDLE' (from DUMMYJOB), 'DIRECT' (placed in set 0)"),
+    Kind("prio", ("job_id", "old", "new"), True, "PRIOCHNG: job's PRIO changes from old to new"),
+    Kind("sleep", ("job_id",), True, "JOBSLEEP: the job sleeps, keeping its core set (and VAC)"),
+    Kind("wake", ("job_id",), True, "JOBWAKE: the sleeping job becomes active again"),
+    Kind("job_end", ("job_id",), True, "ENDOFJOB: the job's core set and VAC are freed"),
+    Kind("flush", ("job_id",), True, "a restart (ENEMA) discarded the job"),
+    Kind("pools", ("coresets", "vacs", "tasks"), False, "pool occupancy after a change"),
+    Kind("idle", ("ticks",), False, "DUMMYJOB ran for `ticks` of processor time (emitted when it ends)"),
+    # --- waitlist --------------------------------------------------------------------------------
+    Kind("task_sched", ("task_id", "due", "delay_cs"), True,
+         "WAITLIST/TWIDDLE/VARDELAY/FIXDELAY: task `name` due at tick `due`"),
+    Kind("task_run", ("task_id", "due"), False, "the task starts at interrupt level"),
+    Kind("task_end", ("task_id",), False, "TASKOVER"),
+    Kind("task_flush", ("task_id",), True, "a restart emptied the waitlist of this task"),
+    # --- alarms and restart ----------------------------------------------------------------------
+    Kind("alarm", ("how", "failreg", "failreg1", "failreg2"), True,
+         "ALARM / POODOO / BAILOUT with the 5-digit octal code as name; FAILREG.. after it"),
+    Kind("restart", ("groups",), True, "software restart (ENEMA/GOPROG3); groups = active groups rebuilt"),
+    Kind("phase", ("group", "phase"), False, "PHASCHNG/FASTCHNG: the group's phase is now `phase`"),
+    # --- flight program (written by jobs/ and tasks/) ---------------------------------------------
+    Kind("piptime", ("time_cs",), True, "READACCS read the PIPAs: PIPTIME1 := time_cs"),
+    Kind("p66_test", ("job_id", "elapsed_cs", "ok"), True, "P66 lateness test (2LATE466)"),
+    Kind("omission", ("job_id", "old_cntthrot", "alarm"), True, "P66 pass omitted (RODFLAG cleared)"),
+    Kind("rodcomp", ("job_id", "phase"), True,
+         "a job enters (phase 'enter') RODCOMP or reaches its THROTTLE call (phase 'throttle')"),
+    Kind("throttle", ("job_id", "fc_pct", "pulses"), True,
+         "THROTTLE: commanded thrust in % of maximum, THRUST counter pulses sent"),
+    Kind("attitude", ("job_id",), False, "FINDCDUW issued an attitude command to the DAP"),
+    Kind("display", ("job_id", "noun"), False, "a display (e.g. V06N60) was shown by the job"),
+    Kind("crew", ("what",), True, "a crew input from the scenario's event script"),
+    Kind("touchdown", ("vz_mps", "vh_mps", "tilt_deg"), True, "a footpad reached the surface"),
+    Kind("dap_bailout", (), True, "T5RUPT found the DAP still running"),
+    # --- end of run ------------------------------------------------------------------------------
+    Kind("account", ("busy", "idle", "stolen", "elapsed"), True,
+         "processor-time totals in ticks at the end of the run: busy + idle + stolen = elapsed"),
+]
+
+KINDS: dict[str, Kind] = {k.name: k for k in _K}
+SUMMARY_KINDS = frozenset(k.name for k in _K if k.summary)
+
+
+class Trace:
+    """Collects records. ``detail`` switches the detail kinds on; summary kinds are always kept.
+
+    ``keep`` keeps records in ``self.records``; ``sink`` (a callable) receives every record too.
+    """
+
+    __slots__ = ("detail", "records", "_sink", "_keep")
+
+    def __init__(self, detail: bool = False, keep: bool = True, sink=None):
+        self.detail = detail
+        self.records: list[tuple] = []
+        self._sink = sink
+        self._keep = keep
+
+    def emit(self, tick: int, kind: str, name: str, *data) -> None:
+        rec = (tick, kind, name, data)
+        if self._keep:
+            self.records.append(rec)
+        if self._sink is not None:
+            self._sink(rec)
+
+    def of(self, *kinds: str):
+        """The kept records whose kind is one of `kinds`, in order."""
+        ks = set(kinds)
+        return [r for r in self.records if r[1] in ks]
+
+
+def as_dict(rec: tuple) -> dict:
+    """A record as a flat dict: tick, kind, name and the kind's named fields."""
+    tick, kind, name, data = rec
+    d = {"tick": tick, "kind": kind, "name": name}
+    d.update(zip(KINDS[kind].fields, data))
+    return d
