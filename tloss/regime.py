@@ -1,0 +1,147 @@
+"""The regime table of a TLOSS sweep: per TLOSS level the omission rate, 01466 count, restarts
+and touchdown outcome, with the thresholds called out.
+
+Thresholds (over the levels of the grid, successful runs only):
+
+- *first omission*: the lowest level at which some run omitted at least one P66 pass;
+- *first 01466*: the lowest level at which some run raised alarm 01466;
+- *lock-out*: the lowest level at which every lateness test of every run was an omission
+  (omission rate 1; a level with no lateness test at all does not count).
+
+Each threshold also has a *sustained* value: the lowest level from which the condition holds at
+every higher level of the grid too (None if it does not hold at the top level).  When the two
+differ the behaviour is not monotonic in TLOSS, and the table says so.
+"""
+from __future__ import annotations
+
+from collections import Counter
+
+
+def _f(x):
+    return None if x is None else float(x)
+
+
+def levels(rows: list[dict]) -> list[dict]:
+    """Aggregate flat result rows (see tloss.results) per TLOSS level, in increasing TLOSS."""
+    by: dict[float, list[dict]] = {}
+    for r in rows:
+        by.setdefault(float(r["tloss_percent"]), []).append(r)
+    out = []
+    for t in sorted(by):
+        rs = by[t]
+        ok = [r for r in rs if r.get("status") == "ok"]
+        passes = sum(int(r.get("p66.servicer_passes") or 0) for r in ok)
+        om = sum(int(r.get("p66.omissions") or 0) for r in ok)
+        n1466 = sum(int(r.get("alarm_01466_count") or 0) for r in ok)
+        other = Counter()
+        for r in ok:
+            for c in (r.get("alarms") or "").split():
+                if c != "01466":
+                    other[c] += 1
+        outcomes = Counter(r.get("touchdown.outcome") or "none" for r in ok)
+        vz = [abs(float(r["touchdown.vz_mps"])) for r in ok if r.get("touchdown.vz_mps") is not None]
+        out.append({
+            "tloss_percent": t,
+            "runs": len(rs),
+            "failed": len(rs) - len(ok),
+            "passes": passes,
+            "omissions": om,
+            "omission_rate": (om / passes) if passes else None,
+            "runs_with_omission": sum(1 for r in ok if int(r.get("p66.omissions") or 0) > 0),
+            "alarm_01466": n1466,
+            "runs_with_01466": sum(1 for r in ok if int(r.get("alarm_01466_count") or 0) > 0),
+            "other_alarms": dict(sorted(other.items())),
+            "restarts": sum(int(r.get("restarts") or 0) for r in ok),
+            "touchdown": dict(sorted(outcomes.items())),
+            "max_abs_vz_mps": max(vz) if vz else None,
+            "lockout": bool(ok) and passes > 0 and all(
+                int(r.get("p66.servicer_passes") or 0) > 0
+                and int(r.get("p66.omissions") or 0) >= int(r.get("p66.servicer_passes") or 0)
+                for r in ok),
+        })
+    return out
+
+
+def _thresh(lv: list[dict], pred) -> dict:
+    hits = [bool(l["runs"] - l["failed"]) and pred(l) for l in lv]
+    first = next((l["tloss_percent"] for l, h in zip(lv, hits) if h), None)
+    sustained = None
+    for l, h in zip(reversed(lv), reversed(hits)):
+        if not h:
+            break
+        sustained = l["tloss_percent"]
+    return {"first": first, "sustained": sustained}
+
+
+def thresholds(lv: list[dict]) -> dict:
+    return {
+        "first_omission": _thresh(lv, lambda l: l["omissions"] > 0),
+        "first_01466": _thresh(lv, lambda l: l["alarm_01466"] > 0),
+        "lockout": _thresh(lv, lambda l: l["lockout"]),
+    }
+
+
+def regime(rows: list[dict]) -> dict:
+    lv = levels(rows)
+    return {"levels": lv, "thresholds": thresholds(lv)}
+
+
+def _pct(x) -> str:
+    if x is None:
+        return "-"
+    s = f"{x:.6f}".rstrip("0").rstrip(".")
+    return s
+
+
+def _outcome(td: dict) -> str:
+    if not td:
+        return "-"
+    if len(td) == 1:
+        return next(iter(td))
+    return " ".join(f"{k}:{v}" for k, v in td.items())
+
+
+LABELS = {"first_omission": "first omission", "first_01466": "first 01466", "lockout": "lock-out"}
+
+
+def render(reg: dict, title: str = "") -> str:
+    """The regime table as plain text, at most 100 columns wide."""
+    lv, th = reg["levels"], reg["thresholds"]
+    marks: dict[float, list[str]] = {}
+    for key, label in LABELS.items():
+        if th[key]["first"] is not None:
+            marks.setdefault(th[key]["first"], []).append(label)
+    lines = []
+    if title:
+        lines.append(title)
+    hdr = (f"{'TLOSS %':>7} {'runs':>4} {'passes':>6} {'omitted':>7} {'rate':>6} {'01466':>5} "
+           f"{'other alarms':<14} {'rstrt':>5} {'touchdown':<10} {'|vz| m/s':>8}  regime")
+    lines.append(hdr)
+    lines.append("-" * len(hdr))
+    for l in lv:
+        rate = "-" if l["omission_rate"] is None else f"{100 * l['omission_rate']:5.1f}%"
+        other = ",".join(f"{c}x{n}" if n > 1 else c for c, n in l["other_alarms"].items()) or "-"
+        if len(other) > 14:
+            other = other[:13] + "+"
+        td = _outcome(l["touchdown"])
+        if l["failed"]:
+            td = f"{td} ({l['failed']} failed)" if td != "-" else f"{l['failed']} failed"
+        vz = "-" if l["max_abs_vz_mps"] is None else f"{l['max_abs_vz_mps']:.2f}"
+        m = marks.get(l["tloss_percent"])
+        lines.append(
+            f"{_pct(l['tloss_percent']):>7} {l['runs']:>4} {l['passes']:>6} {l['omissions']:>7} "
+            f"{rate:>6} {l['alarm_01466']:>5} {other:<14} {l['restarts']:>5} {td:<10} {vz:>8}"
+            + (f"  <- {', '.join(m)}" if m else ""))
+    lines.append("")
+    for key, label in LABELS.items():
+        t = th[key]
+        if t["first"] is None:
+            lines.append(f"{label + ':':<16} not reached in this grid")
+            continue
+        s = f"{label + ':':<16} {_pct(t['first'])} % TLOSS"
+        if t["sustained"] is None:
+            s += " (not sustained up to the top of the grid)"
+        elif t["sustained"] != t["first"]:
+            s += f" (intermittent; sustained from {_pct(t['sustained'])} %)"
+        lines.append(s)
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,398 @@
+"""TLOSS sweeps: plan, execute (serial, local processes or Dask), journal, resume, results.
+
+Files in the output directory (all but the journal written atomically: temp file + fsync +
+``os.replace``):
+
+- ``manifest.json``: ``format``, ``config_hash`` (sha256 of the canonical JSON of the sweep
+  parameters and of every run's resolved config), ``sweep`` (scenario, program, tloss_grid as
+  exact decimal strings, seeds, sweep_seed, seed_rule), ``runs`` [{run_id, tloss_percent,
+  replicate, seed}], ``versions``, ``status`` ('running', 'complete' or 'incomplete'),
+  ``counts`` and ``timing`` (the last two once the sweep ends);
+- ``journal.jsonl``: append-only, one JSON object per finished run
+  ({run_id, status: 'ok'|'failed', summary | error, wall_s}), flushed and fsynced after every
+  batch.  A torn last line (a crash mid-write) is cut off on resume.  Later entries for the same
+  run_id win (a failed run is retried by ``--resume``);
+- ``results.parquet``, ``results.csv``: one row per planned run (schema: tloss.results), rebuilt
+  from the journal at the end, sorted by TLOSS then replicate;
+- ``regime.json`` (tloss.regime), ``regime.png`` and ``regime.svg`` (tloss.plot).
+
+Seeds: replicate r of a sweep with sweep seed S runs with seed
+``int.from_bytes(sha256(b"lgc-tloss/seed/S/r")[:4], "big")`` at every TLOSS level (common
+random numbers across levels, which keeps the TLOSS curves free of seed noise).
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import math
+import os
+import platform
+import sys
+import time
+import traceback
+from dataclasses import dataclass, field
+from decimal import Decimal
+from importlib.metadata import PackageNotFoundError, version
+
+from . import regime as regime_mod
+from . import results
+from .atomic import write_text
+from .errors import InputError
+from .grid import fmt
+
+FORMAT = "lgc-tloss-sweep/1"
+DEFAULT_RUNNER = "tloss.runner:run"
+MANIFEST, JOURNAL = "manifest.json", "journal.jsonl"
+
+
+def canonical(obj) -> str:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=False)
+
+
+def derive_seed(sweep_seed: int, replicate: int) -> int:
+    h = hashlib.sha256(f"lgc-tloss/seed/{sweep_seed}/{replicate}".encode()).digest()
+    return int.from_bytes(h[:4], "big")
+
+
+def _versions() -> dict:
+    v = {"python": platform.python_version()}
+    for p in ("lgc-tloss", "simpy", "numpy"):
+        try:
+            v[p] = version(p)
+        except PackageNotFoundError:  # pragma: no cover
+            v[p] = None
+    return v
+
+
+@dataclass
+class Spec:
+    scenario: str | None = None
+    program: str | None = None
+    grid: list[Decimal] = field(default_factory=list)
+    seeds: int = 1
+    sweep_seed: int = 0
+
+    def params(self) -> dict:
+        return {"scenario": self.scenario, "program": self.program,
+                "tloss_grid": [fmt(g) for g in self.grid], "seeds": self.seeds,
+                "sweep_seed": self.sweep_seed}
+
+
+@dataclass
+class Plan:
+    spec: Spec
+    runs: list[dict]          # {run_id, tloss_percent (str), replicate, seed, program, scenario}
+    configs: dict[str, dict]  # run_id -> config
+    config_hash: str
+
+
+def make_plan(spec: Spec, build_config=None) -> Plan:
+    """Resolve every run's config with the runner's build_config (InputError on bad input)."""
+    if spec.seeds < 1:
+        raise InputError("--seeds must be at least 1")
+    if not spec.grid:
+        raise InputError("--tloss: empty TLOSS grid")
+    if build_config is None:
+        from .runner import build_config
+    runs, configs, parts = [], {}, []
+    for t in spec.grid:
+        for r in range(spec.seeds):
+            seed = derive_seed(spec.sweep_seed, r)
+            cfg = build_config(scenario=spec.scenario, program=spec.program, tloss=float(t), seed=seed)
+            try:
+                c = canonical(cfg)
+            except (TypeError, ValueError) as e:
+                raise InputError(f"run configuration is not JSON-serialisable: {e}") from None
+            rid = hashlib.sha256(c.encode()).hexdigest()[:16]
+            if rid in configs:
+                raise InputError(f"two grid points give the same run configuration (TLOSS {fmt(t)} %)")
+            configs[rid] = cfg
+            parts.append(c)
+            runs.append({"run_id": rid, "tloss_percent": fmt(t), "replicate": r, "seed": seed,
+                         "program": cfg.get("program") if isinstance(cfg, dict) else None,
+                         "scenario": cfg.get("scenario") if isinstance(cfg, dict) else None})
+    h = hashlib.sha256()
+    h.update(canonical({"format": FORMAT, "sweep": spec.params()}).encode())
+    for c in parts:
+        h.update(b"\n" + c.encode())
+    return Plan(spec, runs, configs, "sha256:" + h.hexdigest())
+
+
+# --- worker side ---------------------------------------------------------------------------------
+
+def _resolve(runner: str):
+    mod, _, attr = runner.partition(":")
+    return getattr(importlib.import_module(mod), attr)
+
+
+def run_batch(items: list, runner: str = DEFAULT_RUNNER) -> list[dict]:
+    """Run a batch of (run_id, config) pairs; return one journal entry per run.  Module-level so
+    that process pools and Dask workers can import it; never raises for a failing run."""
+    fn = _resolve(runner)
+    out = []
+    for rid, cfg in items:
+        t0 = time.perf_counter()
+        try:
+            s = fn(cfg)
+            json.dumps(s, allow_nan=False)
+            out.append({"run_id": rid, "status": "ok", "summary": s,
+                        "wall_s": round(time.perf_counter() - t0, 6)})
+        except Exception as e:  # a failing run becomes a 'failed' entry, not a dead sweep
+            out.append({"run_id": rid, "status": "failed",
+                        "error": f"{type(e).__name__}: {e}".splitlines()[0][:500],
+                        "traceback": traceback.format_exc()[-4000:],
+                        "wall_s": round(time.perf_counter() - t0, 6)})
+    return out
+
+
+# --- executors -----------------------------------------------------------------------------------
+
+def _failed_batch(batch, exc) -> list[dict]:
+    msg = f"{type(exc).__name__}: {exc}".splitlines()[0][:500]
+    return [{"run_id": rid, "status": "failed", "error": f"worker failure: {msg}", "wall_s": 0.0}
+            for rid, _ in batch]
+
+
+def execute(batches: list[list], executor: str, jobs: int, scheduler: str | None, runner: str):
+    """Yield the journal entries of each batch as it completes (completion order)."""
+    if executor == "serial":
+        for b in batches:
+            yield run_batch(b, runner)
+        return
+    if executor == "process":
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        ctx = multiprocessing.get_context("forkserver" if sys.platform != "win32" else "spawn")
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            futs = {pool.submit(run_batch, b, runner): b for b in batches}
+            try:
+                for f in as_completed(futs):
+                    try:
+                        yield f.result()
+                    except Exception as e:
+                        yield _failed_batch(futs[f], e)
+            finally:
+                for f in futs:
+                    f.cancel()
+        return
+    if executor == "dask":
+        yield from _execute_dask(batches, jobs, scheduler, runner)
+        return
+    raise InputError(f"unknown executor {executor!r} (serial, process or dask)")
+
+
+def _execute_dask(batches, jobs, scheduler, runner):
+    import logging
+
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:  # pragma: no cover
+        raise InputError("--executor dask needs dask[distributed] installed") from None
+    cluster = None
+    try:
+        if scheduler:
+            try:
+                client = Client(scheduler, timeout="10s")
+            except (OSError, TimeoutError, ValueError) as e:
+                raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
+        else:
+            cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
+            client = Client(cluster)
+        try:
+            futs = client.map(run_batch, batches, runner=runner, pure=False)
+            index = {f.key: b for f, b in zip(futs, batches)}
+            try:
+                for f in as_completed(futs):
+                    try:
+                        yield f.result()
+                    except Exception as e:
+                        yield _failed_batch(index[f.key], e)
+            finally:
+                client.cancel(futs)
+        finally:
+            client.close()
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+def batch_size(n_todo: int, workers: int, executor: str) -> int:
+    """Few enough batches to keep per-task overhead small (Dask: ~1.6 ms a task), enough of them
+    (about 8 per worker) to balance the load and to make the journal fine-grained."""
+    if executor == "serial":
+        return 1
+    return max(1, min(64, math.ceil(n_todo / max(1, workers * 8))))
+
+
+# --- journal -------------------------------------------------------------------------------------
+
+def read_journal(path: str, repair: bool = False) -> list[dict]:
+    """The complete entries of a journal.  A torn last line is ignored (and cut off if `repair`).
+    A malformed line elsewhere means the journal is not ours: InputError."""
+    if not os.path.exists(path):
+        return []
+    with open(path, "rb") as f:
+        data = f.read()
+    entries, pos, good_end = [], 0, 0
+    lines = data.split(b"\n")  # the last piece follows the final newline: b"" when terminated
+    for i, line in enumerate(lines):
+        terminated = i < len(lines) - 1
+        end = pos + len(line) + (1 if terminated else 0)
+        if line.strip():
+            e = None
+            if terminated:
+                try:
+                    e = json.loads(line)
+                except ValueError:
+                    e = None
+            if not (isinstance(e, dict) and "run_id" in e):
+                if any(x.strip() for x in lines[i + 1:]):
+                    raise InputError(f"{path}: line {i + 1} is not a journal entry")
+                break  # a torn last line: a crash in the middle of an append
+            entries.append(e)
+        if terminated:
+            good_end = end
+        pos = end
+    if repair and good_end < len(data):
+        with open(path, "rb+") as f:
+            f.truncate(good_end)
+            f.flush()
+            os.fsync(f.fileno())
+    return entries
+
+
+def append_journal(f, entries: list[dict]) -> None:
+    f.write("".join(canonical(e) + "\n" for e in entries))
+    f.flush()
+    os.fsync(f.fileno())
+
+
+# --- the sweep -----------------------------------------------------------------------------------
+
+@dataclass
+class Outcome:
+    out_dir: str
+    plan: Plan
+    rows: list[dict]
+    regime: dict
+    ran: int
+    skipped: int
+    failed: int
+    wall_s: float
+    interrupted: bool = False
+
+
+def _load_manifest(path: str) -> dict:
+    try:
+        with open(path, encoding="utf-8") as f:
+            m = json.load(f)
+        if not isinstance(m, dict) or m.get("format") != FORMAT:
+            raise ValueError("not a sweep manifest")
+        return m
+    except (OSError, ValueError) as e:
+        raise InputError(f"{path}: unreadable sweep manifest ({e})") from None
+
+
+def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int = 1,
+              scheduler: str | None = None, resume: bool = False, batch: int | None = None,
+              runner: str = DEFAULT_RUNNER, progress=None, plot_files=()) -> Outcome:
+    """Run (or finish, with `resume`) the planned sweep into `out_dir`.
+
+    `progress`: None or an object with start(total, done) / advance(n) / stop().
+    """
+    t0 = time.perf_counter()
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        raise InputError(f"cannot create output directory {out_dir}: {e.strerror or e}") from None
+    if not os.access(out_dir, os.W_OK | os.X_OK):
+        raise InputError(f"output directory {out_dir} is not writable")
+    mpath, jpath = os.path.join(out_dir, MANIFEST), os.path.join(out_dir, JOURNAL)
+    existing = os.path.exists(mpath) or os.path.exists(jpath)
+    if existing and not resume:
+        raise InputError(f"{out_dir} already holds a sweep: pass --resume to finish it, "
+                         "or choose another --out")
+    if existing:
+        if not os.path.exists(mpath):
+            raise InputError(f"{out_dir} has a journal but no manifest: not resumable")
+        old = _load_manifest(mpath)
+        if old.get("config_hash") != plan.config_hash:
+            raise InputError(f"the sweep configuration changed since {out_dir} was started "
+                             f"({old.get('config_hash', '?')[:19]} != {plan.config_hash[:19]}); "
+                             "refusing to resume")
+    manifest = {
+        "format": FORMAT, "config_hash": plan.config_hash, "sweep": plan.spec.params(),
+        "seed_rule": "int.from_bytes(sha256(b'lgc-tloss/seed/<sweep_seed>/<replicate>')[:4], 'big')",
+        "runs": [{k: r[k] for k in ("run_id", "tloss_percent", "replicate", "seed")} for r in plan.runs],
+        "versions": _versions(), "status": "running",
+        "files": {"journal": JOURNAL, "parquet": "results.parquet", "csv": "results.csv",
+                  "regime": "regime.json", "plot": ["regime.png", "regime.svg"]},
+    }
+    try:
+        write_text(mpath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+    except OSError as e:
+        raise InputError(f"cannot write {mpath}: {e.strerror or e}") from None
+
+    entries = read_journal(jpath, repair=True)
+    known = {r["run_id"] for r in plan.runs}
+    done = {e["run_id"] for e in entries if e.get("status") == "ok" and e["run_id"] in known}
+    todo = [r for r in plan.runs if r["run_id"] not in done]
+    workers = jobs if executor != "serial" else 1
+    bs = batch or batch_size(len(todo), workers, executor)
+    batches = [[(r["run_id"], plan.configs[r["run_id"]]) for r in todo[i:i + bs]]
+               for i in range(0, len(todo), bs)]
+    ran = failed = 0
+    interrupted = False
+    if progress:
+        progress.start(len(plan.runs), len(done))
+    try:
+        with open(jpath, "a", encoding="utf-8") as jf:
+            for got in execute(batches, executor, jobs, scheduler, runner):
+                append_journal(jf, got)
+                entries.extend(got)
+                ran += len(got)
+                failed += sum(1 for e in got if e["status"] != "ok")
+                if progress:
+                    progress.advance(len(got))
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        if progress:
+            progress.stop()
+    wall = time.perf_counter() - t0
+    if interrupted:
+        return Outcome(out_dir, plan, [], {}, ran, len(done), failed, wall, interrupted=True)
+    return finish(plan, out_dir, entries, manifest, ran=ran, skipped=len(done), wall=wall,
+                  executor=executor, jobs=workers, plot_files=plot_files)
+
+
+def finish(plan, out_dir, entries, manifest, *, ran, skipped, wall, executor, jobs, plot_files=()):
+    last = {}
+    for e in entries:
+        last[e["run_id"]] = e
+    rows = [results.make_row(r, last.get(r["run_id"])) for r in plan.runs]
+    order = sorted(range(len(rows)), key=lambda i: (Decimal(plan.runs[i]["tloss_percent"]),
+                                                    plan.runs[i]["replicate"]))
+    rows = [rows[i] for i in order]
+    results.write_parquet(os.path.join(out_dir, "results.parquet"), rows)
+    results.write_csv(os.path.join(out_dir, "results.csv"), rows)
+    reg = regime_mod.regime(rows)
+    write_text(os.path.join(out_dir, "regime.json"), json.dumps(reg, indent=1, sort_keys=True) + "\n")
+    from . import plot
+    title = f"{plan.spec.scenario or 'default scenario'} / {plan.spec.program or 'default program'}"
+    for p in [os.path.join(out_dir, "regime.png"), os.path.join(out_dir, "regime.svg"), *plot_files]:
+        plot.plot_regime(reg, p, title=title)
+    n_ok = sum(1 for r in rows if r["status"] == "ok")
+    ran_wall = sum(float(e.get("wall_s") or 0) for e in entries)
+    manifest = dict(manifest)
+    manifest["status"] = "complete" if n_ok == len(rows) else "incomplete"
+    manifest["counts"] = {"runs": len(rows), "ok": n_ok, "failed": len(rows) - n_ok,
+                          "ran_this_time": ran, "skipped_as_done": skipped}
+    manifest["timing"] = {"executor": executor, "workers": jobs, "wall_s": round(wall, 3),
+                          "runs_per_s": round(ran / wall, 3) if wall > 0 and ran else None,
+                          "run_wall_s_total": round(ran_wall, 3)}
+    write_text(os.path.join(out_dir, MANIFEST), json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+    return Outcome(out_dir, plan, rows, reg, ran, skipped, len(rows) - n_ok, wall)

@@ -1,0 +1,180 @@
+"""One self-contained HTML file: no network, no CDN; inline CSS, JS and SVG.
+
+A zoomable Gantt of the interval (mouse wheel zooms around the pointer, drag pans, buttons zoom
+and reset) with rows for the CPU, interrupts, tasks and jobs and marker rows for events and P66
+passes; below it, static tables of the P66 pass outcomes, the job priority changes and the
+alarms.  The data are embedded as JSON in ``<script type="application/json" id="tl-data">``.
+A Content-Security-Policy forbids every network fetch.  When the script has drawn the Gantt it
+sets ``data-rendered`` on ``<body>`` to the number of slices drawn.
+"""
+from __future__ import annotations
+
+import html
+import json
+
+from .model import TICKS_PER_S, Timeline, cpu_class, first_seen_order
+
+
+def data(tl: Timeline, meta: dict | None = None) -> dict:
+    S = TICKS_PER_S
+    rows = []
+    rows.append({"label": "CPU", "slices": [[s / S, e / S, cpu_class(n, lv), f"{n} (level {lv})"]
+                                            for s, e, n, lv, _ in tl.cpu]})
+    for v in sorted(tl.rupts):
+        rows.append({"label": f"RUPT {v}", "slices": [[s / S, e / S, "rupt", v] for s, e in tl.rupts[v]]})
+    for n in first_seen_order(tl.tasks):
+        rows.append({"label": f"TASK {n}", "slices": [[s / S, e / S, "task", n] for s, e in tl.tasks[n]]})
+    for n in first_seen_order(tl.jobs):
+        rows.append({"label": n, "slices": [[s / S, e / S, st, f"{n} #{jid} {st}"]
+                                            for s, e, st, jid in tl.jobs[n]]})
+    marks = []
+    for t, kind, name, f in tl.instants:
+        if kind in ("alarm", "restart", "touchdown", "omission", "piptime"):
+            marks.append([t / S, kind, f"{kind} {name}".strip()])
+    passes = [{"t_s": p["tick"] / S, "job_id": p["job_id"], "elapsed_cs": p["elapsed_cs"],
+               "outcome": ("omitted, 01466" if p["alarm"] else "omitted") if p["omitted"]
+               else ("ok" if p["ok"] else "late"), "old_cntthrot": p["old_cntthrot"]} for p in tl.passes]
+    prio = [{"t_s": p["tick"] / S, "job_id": p["job_id"], "name": p["name"],
+             "old": None if p["old"] is None else f"{p['old']:o}" if isinstance(p["old"], int) else str(p["old"]),
+             "new": f"{p['new']:o}" if isinstance(p["new"], int) else str(p["new"])} for p in tl.prio_changes]
+    alarms = [{"t_s": t / S, "code": name, "how": f.get("how")} for t, k, name, f in tl.instants if k == "alarm"]
+    return {"meta": meta or {}, "t0": tl.t0 / S, "t1": tl.t1 / S, "rows": rows, "marks": marks,
+            "passes": passes, "prio": prio, "alarms": alarms}
+
+
+CSS = """
+body{font:13px/1.35 system-ui,sans-serif;margin:12px;color:#222}
+h1{font-size:17px;margin:0 0 4px} h2{font-size:15px;margin:18px 0 6px}
+#bar button{margin-right:4px} #gantt{border:1px solid #bbb;width:100%;user-select:none;cursor:grab}
+table{border-collapse:collapse} td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}
+th{background:#f1f1f1} td.l{text-align:left} .omitted{background:#fde2c8} .alarm{background:#f9c0c0}
+.legend span{display:inline-block;margin-right:10px} .legend i{display:inline-block;width:12px;height:10px;margin-right:3px}
+.scroll{max-height:320px;overflow:auto;display:inline-block}
+"""
+
+COLORS = {"run": "#2b7bd6", "ready": "#c9daf0", "sleep": "#e8e0a8", "job": "#2b7bd6", "exec": "#8e44ad",
+          "rupt": "#d35400", "task": "#e67e22", "dap": "#16a085", "idle": "#e4e4e4"}
+MARK_COLORS = {"alarm": "#c0392b", "restart": "#000000", "touchdown": "#27ae60", "omission": "#e67e22",
+               "piptime": "#7f8c8d"}
+
+JS = r"""
+(function(){
+const D=JSON.parse(document.getElementById('tl-data').textContent);
+const C=%COLORS%, M=%MARKS%;
+const NS='http://www.w3.org/2000/svg';
+const svg=document.getElementById('gantt');
+const LW=150, RH=16, TOP=26;
+const rows=D.rows, nmark=2;
+const H=TOP+(rows.length+nmark)*RH+8;
+svg.setAttribute('height',H);
+let v0=D.t0, v1=Math.max(D.t1, D.t0+1e-6);
+function el(n,a,p){const e=document.createElementNS(NS,n);for(const k in a)e.setAttribute(k,a[k]);(p||svg).appendChild(e);return e;}
+function draw(){
+  while(svg.firstChild)svg.removeChild(svg.firstChild);
+  const W=Math.max(300,svg.clientWidth||svg.parentNode.clientWidth||1000), PW=W-LW-10;
+  svg.setAttribute('width',W);
+  const x=t=>LW+(t-v0)/(v1-v0)*PW;
+  let drawn=0;
+  // time axis
+  const span=v1-v0, raw=span/8, p10=Math.pow(10,Math.floor(Math.log10(raw)));
+  const step=[1,2,5,10].map(m=>m*p10).find(s=>s>=raw)||raw;
+  for(let t=Math.ceil(v0/step)*step;t<=v1+1e-12;t+=step){
+    const X=x(t); el('line',{x1:X,x2:X,y1:TOP-4,y2:H-6,stroke:'#eee'});
+    const tx=el('text',{x:X,y:TOP-8,'font-size':10,'text-anchor':'middle',fill:'#555'});
+    tx.textContent=(+t.toFixed(6))+' s';
+  }
+  const labels=['events','P66 passes'].concat(rows.map(r=>r.label));
+  labels.forEach((l,i)=>{const t=el('text',{x:4,y:TOP+i*RH+12,'font-size':11});t.textContent=l.length>22?l.slice(0,21)+'…':l;});
+  // marker rows
+  D.marks.forEach(m=>{ if(m[0]<v0||m[0]>v1)return;
+    const row=(m[1]==='omission'||m[1]==='piptime')?1:0, X=x(m[0]);
+    const r=el('rect',{x:X-1,y:TOP+row*RH+2,width:2,height:RH-4,fill:M[m[1]]||'#000'});
+    el('title',{},r).textContent=m[2]+' at '+m[0].toFixed(4)+' s'; drawn++; });
+  D.passes.forEach(p=>{ if(p.t_s<v0||p.t_s>v1)return;
+    const c=p.outcome==='ok'?'#27ae60':(p.outcome.indexOf('01466')>=0?'#c0392b':'#e67e22');
+    const r=el('circle',{cx:x(p.t_s),cy:TOP+RH+RH/2,r:3,fill:c});
+    el('title',{},r).textContent='P66 pass '+p.outcome+' at '+p.t_s.toFixed(4)+' s'; drawn++; });
+  rows.forEach((row,i)=>{
+    const y=TOP+(i+nmark)*RH+2; let last=null;
+    for(const s of row.slices){
+      if(s[1]<v0||s[0]>v1)continue;
+      const a=Math.max(x(s[0]),LW), b=Math.min(x(s[1]),LW+PW);
+      if(last&&last.c===s[2]&&a-last.b<0.5){last.b=Math.max(last.b,b);last.r.setAttribute('width',Math.max(0.5,last.b-last.a));continue;}
+      const r=el('rect',{x:a,y:y,width:Math.max(0.5,b-a),height:RH-4,fill:C[s[2]]||'#999'});
+      el('title',{},r).textContent=s[3]+': '+s[0].toFixed(6)+'–'+s[1].toFixed(6)+' s';
+      last={a:a,b:b,c:s[2],r:r}; drawn++;
+    }
+  });
+  document.getElementById('win').textContent=v0.toFixed(4)+' s – '+v1.toFixed(4)+' s';
+  document.body.setAttribute('data-rendered',String(drawn));
+}
+function zoom(f,c){const W=svg.clientWidth||1000, PW=W-LW-10;
+  const tc=c===undefined?(v0+v1)/2:v0+(c-LW)/PW*(v1-v0);
+  let a=tc-(tc-v0)*f, b=tc+(v1-tc)*f; if(b-a<1e-6)return;
+  v0=Math.max(D.t0,a); v1=Math.min(Math.max(D.t1,D.t0+1e-6),b); draw();}
+svg.addEventListener('wheel',e=>{e.preventDefault();zoom(e.deltaY<0?0.8:1.25,e.offsetX);},{passive:false});
+let drag=null;
+svg.addEventListener('mousedown',e=>{drag={x:e.clientX,v0:v0,v1:v1};});
+window.addEventListener('mouseup',()=>{drag=null;});
+window.addEventListener('mousemove',e=>{if(!drag)return;const PW=(svg.clientWidth||1000)-LW-10;
+  let dt=-(e.clientX-drag.x)/PW*(drag.v1-drag.v0), a=drag.v0+dt, b=drag.v1+dt;
+  if(a<D.t0){b+=D.t0-a;a=D.t0;} if(b>D.t1){a-=b-D.t1;b=D.t1;} v0=Math.max(D.t0,a); v1=b; draw();});
+document.getElementById('zin').onclick=()=>zoom(0.5);
+document.getElementById('zout').onclick=()=>zoom(2);
+document.getElementById('zreset').onclick=()=>{v0=D.t0;v1=Math.max(D.t1,D.t0+1e-6);draw();};
+window.addEventListener('resize',draw);
+draw();
+})();
+"""
+
+
+def _table(headers, rows, cls=None) -> str:
+    h = "".join(f"<th>{html.escape(x)}</th>" for x in headers)
+    body = []
+    for i, r in enumerate(rows):
+        c = f' class="{cls[i]}"' if cls and cls[i] else ""
+        body.append(f"<tr{c}>" + "".join(
+            f'<td{" class=l" if isinstance(v, str) else ""}>{html.escape("" if v is None else str(v))}</td>'
+            for v in r) + "</tr>")
+    return f'<div class="scroll"><table><tr>{h}</tr>{"".join(body)}</table></div>'
+
+
+def render(tl: Timeline, meta: dict | None = None) -> str:
+    d = data(tl, meta)
+    meta = meta or {}
+    title = " / ".join(str(meta[k]) for k in ("scenario", "program") if meta.get(k)) or "LGC timeline"
+    if meta.get("tloss_percent") is not None:
+        title += f", TLOSS {meta['tloss_percent']} %"
+    payload = json.dumps(d, separators=(",", ":"), sort_keys=True).replace("</", "<\\/")
+    js = JS.replace("%COLORS%", json.dumps(COLORS)).replace("%MARKS%", json.dumps(MARK_COLORS))
+    legend = "".join(f'<span><i style="background:{c}"></i>{html.escape(k)}</span>' for k, c in COLORS.items())
+    legend += "".join(f'<span><i style="background:{c}"></i>{html.escape(k)}</span>' for k, c in MARK_COLORS.items())
+    passes = _table(["t (s)", "job", "elapsed (cs)", "outcome", "old CNTTHROT"],
+                    [[f"{p['t_s']:.4f}", p["job_id"], p["elapsed_cs"], p["outcome"], p["old_cntthrot"]]
+                     for p in d["passes"]],
+                    ["alarm" if "01466" in p["outcome"] else "omitted" if "omitted" in p["outcome"] else ""
+                     for p in d["passes"]])
+    prio = _table(["t (s)", "job", "id", "old PRIO", "new PRIO"],
+                  [[f"{p['t_s']:.4f}", p["name"], p["job_id"], p["old"] if p["old"] is not None else "(new)", p["new"]]
+                   for p in d["prio"]])
+    alarms = _table(["t (s)", "code", "how"], [[f"{a['t_s']:.4f}", a["code"], a["how"]] for a in d["alarms"]])
+    n_om = sum(1 for p in d["passes"] if "omitted" in p["outcome"])
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<meta http-equiv="Content-Security-Policy" content="default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:">
+<title>{html.escape(title)}</title><style>{CSS}</style></head>
+<body data-rendered="">
+<h1>{html.escape(title)}</h1>
+<div>interval <span id="win">{d['t0']:.4f} s – {d['t1']:.4f} s</span> · {len(d['passes'])} P66 lateness tests,
+{n_om} omitted · {len(d['alarms'])} alarms · wheel to zoom, drag to pan</div>
+<div id="bar"><button id="zin">zoom in</button><button id="zout">zoom out</button><button id="zreset">reset</button></div>
+<div class="legend">{legend}</div>
+<svg id="gantt" xmlns="http://www.w3.org/2000/svg" width="1000" height="100"></svg>
+<noscript><p>The Gantt chart needs JavaScript; the tables below do not.</p></noscript>
+<h2>P66 pass outcomes</h2>{passes}
+<h2>Job priority changes</h2>{prio}
+<h2>Alarms</h2>{alarms}
+<script type="application/json" id="tl-data">{payload}</script>
+<script>{js}</script>
+</body></html>
+"""

@@ -1,0 +1,172 @@
+"""Terminal strips: one row per activity, at most 100 columns wide.
+
+Rows: an event row (R restart, A alarm, O omission, T touchdown), the P66 lateness tests
+(o passed, X omitted, ! omitted with 01466), PIPTIME, the CPU holder (I interrupt, T task,
+D DAP, E Executive, J job, . idle), the CPU busy fraction (0-9 tenths, # all), each interrupt
+vector and task (| ran), each job name (# running most of the column, + running, - ready,
+z sleeping).  Then the legend and the list of alarms and omissions.
+"""
+from __future__ import annotations
+
+from .model import TICKS_PER_S, Timeline, cpu_class, first_seen_order
+
+LABEL_W = 16
+WIDTH = 100
+STRIP_W = WIDTH - LABEL_W - 4  # "label |strip|"
+
+
+def _buckets(t0, t1, n):
+    span = max(1, t1 - t0)
+    return [t0 + span * i // n for i in range(n + 1)]
+
+
+def _occupancy(intervals, edges, key=None):
+    """Per bucket: time covered by `intervals` [(s, e, ...)], optionally per key(iv)."""
+    n = len(edges) - 1
+    out = [dict() for _ in range(n)] if key else [0] * n
+    b = 0
+    for iv in sorted(intervals, key=lambda x: x[0]):
+        s, e = iv[0], iv[1]
+        while b > 0 and edges[b] > s:
+            b -= 1
+        i = b
+        while i < n and edges[i] < e:
+            lo, hi = max(s, edges[i]), min(e, edges[i + 1])
+            if hi > lo:
+                if key:
+                    k = key(iv)
+                    out[i][k] = out[i].get(k, 0) + hi - lo
+                else:
+                    out[i] += hi - lo
+            if edges[i + 1] >= e:
+                break
+            i += 1
+        b = i
+    return out
+
+
+def _mark_row(ticks_marks, edges, prio):
+    n = len(edges) - 1
+    row = [" "] * n
+    for t, ch in ticks_marks:
+        i = _bucket_of(t, edges)
+        if prio.index(ch) < prio.index(row[i]) if row[i] in prio else True:
+            row[i] = ch
+    return "".join(row)
+
+
+def _bucket_of(t, edges):
+    n = len(edges) - 1
+    lo, hi = 0, n - 1
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if edges[mid] <= t:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo
+
+
+def _line(label, strip):
+    return f"{label[:LABEL_W]:<{LABEL_W}} |{strip}|"
+
+
+def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
+    n = max(10, width - LABEL_W - 4)
+    edges = _buckets(tl.t0, tl.t1, n)
+    col_ticks = max(1, (tl.t1 - tl.t0) / n)
+    lines = []
+    if title:
+        lines.append(title[:width])
+    s0, s1 = tl.t0 / TICKS_PER_S, tl.t1 / TICKS_PER_S
+    lines.append(f"{s0:.3f} s to {s1:.3f} s, {col_ticks / TICKS_PER_S * 1000:.2f} ms per column"[:width])
+    # time axis
+    axis = [" "] * n
+    labels = [" "] * n
+    for frac in (0, 0.25, 0.5, 0.75):
+        i = int(frac * n)
+        axis[i] = "+"
+        txt = f"{s0 + frac * (s1 - s0):.2f}s"
+        for j, ch in enumerate(txt):
+            if i + j < n:
+                labels[i + j] = ch
+    axis[n - 1] = "+"
+    lines.append(_line("t", "".join(labels)))
+    lines.append(_line("", "".join(axis).replace(" ", "-")))
+
+    ev = []
+    for t, kind, name, f in tl.instants:
+        if kind == "restart":
+            ev.append((t, "R"))
+        elif kind == "alarm":
+            ev.append((t, "A"))
+        elif kind == "omission":
+            ev.append((t, "O"))
+        elif kind == "touchdown":
+            ev.append((t, "T"))
+    lines.append(_line("events", _mark_row(ev, edges, "RAOT ")))
+    pm = [(p["tick"], "!" if p["alarm"] else "X" if p["omitted"] else "o") for p in tl.passes]
+    lines.append(_line("P66 passes", _mark_row(pm, edges, "!Xo ")))
+    pip = [(t, "|") for t, kind, _, _ in tl.instants if kind == "piptime"]
+    lines.append(_line("PIPTIME", _mark_row(pip, edges, "| ")))
+
+    letters = {"rupt": "I", "task": "T", "dap": "D", "exec": "E", "job": "J", "idle": "."}
+    occ = _occupancy(tl.cpu, edges, key=lambda iv: cpu_class(iv[2], iv[3]))
+    cpu_row, busy_row = [], []
+    for i, d in enumerate(occ):
+        width_i = max(1, edges[i + 1] - edges[i])
+        if not d:
+            cpu_row.append(" ")
+            busy_row.append(" ")
+            continue
+        busy = sum(v for k, v in d.items() if k != "idle")
+        non_idle = {k: v for k, v in d.items() if k != "idle"}
+        top = max(non_idle, key=lambda k: (non_idle[k], k)) if busy * 2 >= sum(d.values()) and non_idle else "idle"
+        cpu_row.append(letters[top])
+        frac = busy / width_i
+        busy_row.append("#" if frac >= 0.999 else str(min(9, int(frac * 10))))
+    lines.append(_line("CPU", "".join(cpu_row)))
+    lines.append(_line("CPU busy", "".join(busy_row)))
+
+    def ran_row(ivs):
+        o = _occupancy(ivs, edges)
+        return "".join("|" if v > 0 else " " for v in o)
+
+    for v in sorted(tl.rupts):
+        lines.append(_line(f"RUPT {v}", ran_row(tl.rupts[v])))
+    for name in first_seen_order(tl.tasks):
+        lines.append(_line(f"TASK {name}", ran_row(tl.tasks[name])))
+    for name in first_seen_order(tl.jobs):
+        o = _occupancy(tl.jobs[name], edges, key=lambda iv: iv[2])
+        row = []
+        for i, d in enumerate(o):
+            w = max(1, edges[i + 1] - edges[i])
+            if d.get("run"):
+                row.append("#" if d["run"] * 2 >= w else "+")
+            elif d.get("ready"):
+                row.append("-")
+            elif d.get("sleep"):
+                row.append("z")
+            else:
+                row.append(" ")
+        lines.append(_line(name, "".join(row)))
+    lines.append("")
+    lines.append("legend: events R restart A alarm O omission T touchdown | P66 o ok X omitted "
+                 "! omitted+01466"[:width])
+    lines.append("CPU I interrupt T task D DAP E Executive J job . idle | busy 0-9 tenths # full"[:width])
+    lines.append("jobs # running + partly running - ready z sleeping | rupt/task | ran"[:width])
+    notable = [(t, k, n, f) for t, k, n, f in tl.instants if k in ("alarm", "omission", "restart", "touchdown")]
+    if notable:
+        lines.append("")
+    for t, kind, name, f in notable[:30]:
+        s = f"{t / TICKS_PER_S:10.4f} s  {kind:<9} {name}"
+        if kind == "alarm":
+            s += f" ({f.get('how')})"
+        elif kind == "omission":
+            s += f" job {f.get('job_id')} CNTTHROT {f.get('old_cntthrot')}" + (" -> 01466" if f.get("alarm") else "")
+        elif kind == "touchdown":
+            s += f" vz {f.get('vz_mps')} m/s vh {f.get('vh_mps')} m/s tilt {f.get('tilt_deg')} deg"
+        lines.append(s[:width])
+    if len(notable) > 30:
+        lines.append(f"... and {len(notable) - 30} more")
+    return "\n".join(l.rstrip() for l in lines) + "\n"
