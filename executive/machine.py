@@ -658,7 +658,11 @@ class Machine:
             if not self.tasks or self.tasks[0].due > self.env.now:
                 break
             t = self.tasks.pop(0)
-            self._arm_t3()
+            # T3RUPT2: RUPTAGN := +1 if the next task is already due now (TASKOVER then runs it in
+            # this interrupt, TIME3 is loaded for the one after); otherwise TIME3 is set for it
+            ruptagn = bool(self.tasks) and self.tasks[0].due <= self.env.now
+            if not ruptagn:
+                self._arm_t3()
             if self._detail:
                 self.trace.emit(self.env.now, "task_run", t.name, t.id, t.due)
             if self.rupt is not None:
@@ -680,7 +684,7 @@ class Machine:
                 self.trace.emit(self.env.now, "task_end", t.name, t.id)
             if self.rupt is not None:
                 self.rupt.name = "RUPT:T3"
-            if self.tasks and self.tasks[0].due <= self.env.now:
+            if ruptagn:
                 yield (W, c["TASKOVER_NEXT"], 0)
                 continue
             break
