@@ -53,6 +53,8 @@ def quantise_land(new_true: np.ndarray, old: np.ndarray, fix: bool, mode: str) -
         return old + np.array([truncate_toward_zero(x + math.copysign(1e-9, x), q) for x in d])
     if mode == "coordinate":
         return np.array([truncate_toward_zero(x + math.copysign(1e-9, x), q) for x in new_true])
+    if mode == "none":                 # no truncation (truth runs, not an LGC behaviour)
+        return new_true.copy()
     raise ValueError(mode)
 
 

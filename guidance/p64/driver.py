@@ -62,8 +62,11 @@ def run_p64(config: str = "B", fix: bool = False, quant_mode: str = "m194", prog
             azimuth_deg: float = 283.7, redes: list[Redesignation] | None = None,
             vy0: float = 0.31, frame_rot0: float = 0.004, proceed: bool = True,
             r0g=(2200.0, 0.0, -7900.0), v0g=(-45.0, None, 150.0), mass0: float = 8500.0,
-            t_ref_s: float = 180.0) -> RunResult:
+            t_ref_s: float = 180.0, fixed_index: bool = False) -> RunResult:
+    """fixed_index: CGCALC/INTPRETX indexed with WCHPHOLD (the mistake corrected, M194's patch)."""
     prog = load_program(program)
+    if fixed_index:
+        prog.cgcalc_index = "WCHPHOLD"
     lat = prog.site["latitude_deg"]
     rls = prog.site["radius_m"]
     st = P64Erasable(prog=prog, opts=P64Options(config=config, fix=fix, quant_mode=quant_mode))

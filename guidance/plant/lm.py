@@ -1,0 +1,382 @@
+"""The simulated LM flying over the Moon near the landing site (cheap pure-Python plant for P66 studies).
+
+Frames: stable member = platform, inertial, origin at the Moon's centre, X radial up through the landing
+site at t = 0, Z downrange along the approach azimuth, Y = Z x X crossrange right (guidance_math.md 0.3).
+The Moon spins at OMEGA_MOON about its axis, which in SM coordinates is
+omega*(sin lat, -cos lat sin Az, cos lat cos Az) (site latitude lat, approach azimuth Az).
+
+API (times in s, SI units; all deterministic for a given rng):
+  LM(init, params=None, rng=None)   init: dict with h_m (nav-base height above the surface), vz_mps (up),
+        vy_mps, vx_down_mps (surface-relative, SM axes; 'vh_mps' puts the whole horizontal speed downrange),
+        y_m, z_m (offset from the site), mass_kg, cdu_deg (OGA, IGA, MGA), thrust_N (default hover).
+        params: dict overriding plant.toml values; rng: random.Random for the sensor noise.
+  advance(t_s)         integrate to absolute time t_s (no-op if t_s <= t).
+  pipa_counts()        integer PIPA pulses (x, y, z) accumulated since the last zero_pipas().
+  zero_pipas()         READACCS zeroing (the sub-pulse residual is kept, as in a real PIPA).
+  cdus()               actual gimbal angles (OGA, IGA, MGA) rad, quantised to the CDU LSB.
+  cdud()               the DAP's desired gimbal angles (rad).
+  thrust_pulses(n)     the LGC's THRUST counter output: n pulses sent at PULSE_RATE from now (slew).
+  dap_load(cmd)        FINDCDUW output (guidance.findcduw.FindcduwResult) written into the DAP's cells.
+  dap_stoprate()       STOPRATE: increments, rates, lags := 0.
+  dap_idle(flag)       T5ADR := DAPIDLER (no jets) when True.
+  dap_pass(cmd=None)   one 0.1-s DAP pass (optionally loading cmd first): CDUD += DELCDU, then choose the
+                       jet angular acceleration per body axis for the next 0.1 s.
+  radar()              landing radar: {"alt_m": ..., "vel": (axis, value)} (axis cycles Z, Y, X).
+  touchdown            None or dict(t_s, vz_mps, vh_mps, tilt_deg) at footpad contact.
+  contact              None or the same at probe contact (contact light).
+  commanded_thrust_pct, thrust_N, mass_kg, crew (dict: auto_throttle, attitude_hold, engine_arm,
+  manual_thrust_N), state() -> surface-relative dict for logging.
+Attitude model (documented approximation of the DAP, guidance_math.md 6.7): per body axis a rate-limited,
+acceleration-limited tracker of the ramped CDUD minus the FINDCDUW lag angle: inside the deadband the DAP
+nulls the rate error to the commanded rate; outside it flies the time-optimal switching curve
+w_des = wD - sign(e) sqrt(2 alpha (|e| - db)); jet on-time modulation is represented by the
+average acceleration over the 0.1-s pass, |u| <= alpha = JET_ACCEL_FACTOR * 1JACC(mass).
+"""
+from __future__ import annotations
+
+import random
+import tomllib
+from bisect import bisect_left
+from importlib import resources
+from math import sin, cos, sqrt, exp, radians, degrees, acos
+
+from ..vec import add, sub, scale, dot, cross, norm, sm_to_nb, wrap_pi
+
+
+def load_plant_params() -> dict:
+    """plant.toml as {name: value} (the sources stay in the file)."""
+    with resources.files("guidance.plant.data").joinpath("plant.toml").open("rb") as f:
+        raw = tomllib.load(f)
+    out = {}
+    for k, v in raw.items():
+        out[k] = v["value"] if "value" in v else v
+    return out
+
+
+_PARAMS = None
+
+
+def _params():
+    global _PARAMS
+    if _PARAMS is None:
+        _PARAMS = load_plant_params()
+    return _PARAMS
+
+
+class LM:
+    """Translational + engine + attitude + sensor model of the LM (see module docstring)."""
+
+    def __init__(self, init: dict | None = None, params: dict | None = None, rng: random.Random | None = None):
+        p = dict(_params())
+        if params:
+            p.update(params)
+        self.p = p
+        self.rng = rng if rng is not None else random.Random(0)
+        init = dict(init or {})
+        self.mu = p["MU_MOON"]
+        self.rm = p["R_MOON"]
+        w = p["OMEGA_MOON"]
+        lat, az = radians(p["SITE_LAT"]), radians(p["APPROACH_AZ"])
+        self.wm = (w * sin(lat), -w * cos(lat) * sin(az), w * cos(lat) * cos(az))
+        self.land = (self.rm, 0.0, 0.0)
+        h = init.get("h_m", 40.0)
+        r = (self.rm + h, init.get("y_m", 0.0), init.get("z_m", 0.0))
+        vrel = (init.get("vz_mps", -1.3), init.get("vy_mps", 0.0), init.get("vx_down_mps", init.get("vh_mps", 1.0)))
+        self.r = r
+        self.v = add(vrel, cross(self.wm, r))
+        self.t = 0.0
+        self.mass = init.get("mass_kg", p["MASS0"])
+        self.pulse_n = p["PULSE_N"]
+        self.f_min = p["F_MIN_FRAC"] * p["F_NOM"]
+        self.f_stop = p["F_STOP"]
+        self.manual_pulses = self.f_min / self.pulse_n
+        self.sat_pulses = p["DECA_SAT_PULSES"]
+        self.crew = {"auto_throttle": True, "attitude_hold": False, "engine_arm": True,
+                     "manual_thrust_N": init.get("manual_thrust_N", self.f_min)}
+        # attitude: actual gimbal angles, body rates; DAP cells
+        cdu = init.get("cdu_deg", (0.0, 0.0, 0.0))
+        self.gim = (radians(cdu[0]), radians(cdu[1]), radians(cdu[2]))
+        self.w = (0.0, 0.0, 0.0)
+        self.u = (0.0, 0.0, 0.0)
+        self.cdud_ = self.gim
+        self.delcdu = (0.0, 0.0, 0.0)
+        self.omegad = (0.0, 0.0, 0.0)
+        self.lag = (0.0, 0.0, 0.0)
+        self.idle = False
+        self._w_hist = []  # for the optional rate-estimator delay
+        # engine
+        g = self.mu / dot(r, r)
+        f0 = init.get("thrust_N", self.mass * g)
+        self.counter = min(max(f0 / self.pulse_n - self.manual_pulses, 0.0), self.sat_pulses - self.manual_pulses)
+        self.fc = self._demand()       # commanded thrust after DECA saturation and the stop, N
+        self.f = self.fc               # actual thrust, N
+        self.pending = 0.0             # THRUST pulses still being emitted (signed)
+        # sensors
+        self.off = (p["THRUST_OFFSET_Y"], p["THRUST_OFFSET_Z"])
+        self.pipa_acc = [0.0, 0.0, 0.0]      # integrated non-gravitational delta-V, pulses (float)
+        self.pipa_base = [0, 0, 0]
+        self.pipa_bias = tuple(p["PIPA_BIAS"])
+        self.cdu_lsb = radians(p["CDU_LSB"])
+        self.vsel = 0
+        self.touchdown = None
+        self.contact = None
+        self._dir = self._thrust_dir(self.gim)
+        self.alpha = self._alpha()
+        self.max_step = 0.05
+
+    # ----------------------------------------------------------------- engine
+    def _demand(self) -> float:
+        if self.crew["auto_throttle"]:
+            c = self.manual_pulses + self.counter
+            f = c * self.pulse_n
+        else:
+            f = self.crew["manual_thrust_N"]
+        return min(max(f, self.f_min), self.f_stop)
+
+    def thrust_pulses(self, n: int) -> None:
+        """Receive n THRUST-counter pulses (emitted at PULSE_RATE from now, added to the pending ones)."""
+        self.pending += n
+
+    @property
+    def thrust_N(self) -> float:
+        return self.f
+
+    @property
+    def commanded_thrust_pct(self) -> float:
+        return 100.0 * (self.manual_pulses + self.counter + self.pending) * self.pulse_n / self.p["F_NOM"]
+
+    @property
+    def mass_kg(self) -> float:
+        return self.mass
+
+    def _isp(self, f):
+        p = self.p
+        frac = f / p["F_NOM"]
+        return p["ISP_MIN"] + (p["ISP_MAX"] - p["ISP_MIN"]) * (frac - 0.1) / 0.9
+
+    # --------------------------------------------------------------- attitude
+    def _alpha(self):
+        t = self.p["ONEJACC_TABLE"]
+        ms = t["mass_kg"]
+        k = min(max(bisect_left(ms, self.mass), 1), len(ms) - 1)
+        f = min(max((self.mass - ms[k - 1]) / (ms[k] - ms[k - 1]), 0.0), 1.0)
+        fac = self.p["JET_ACCEL_FACTOR"]
+        return tuple(fac * radians(c[k - 1] + f * (c[k] - c[k - 1])) for c in (t["p_degs2"], t["q_degs2"], t["r_degs2"]))
+
+    def _thrust_dir(self, gim):
+        x, y, z = sm_to_nb(gim)
+        oy, oz = self.off
+        d = (x[0] + oy * y[0] + oz * z[0], x[1] + oy * y[1] + oz * z[1], x[2] + oy * y[2] + oz * z[2])
+        n = norm(d)
+        return (d[0] / n, d[1] / n, d[2] / n)
+
+    def cdus(self):
+        q = self.cdu_lsb
+        g = self.gim
+        return (round(g[0] / q) * q, round(g[1] / q) * q, round(g[2] / q) * q)
+
+    def cdud(self):
+        return self.cdud_
+
+    def dap_load(self, cmd) -> None:
+        if cmd is None:
+            return
+        if getattr(cmd, "stoprate", False):
+            self.dap_stoprate()
+            return
+        self.delcdu = tuple(cmd.delcdu)
+        self.omegad = tuple(cmd.omegad)
+        self.lag = tuple(cmd.lag)
+
+    def dap_stoprate(self) -> None:
+        self.delcdu = (0.0, 0.0, 0.0)
+        self.omegad = (0.0, 0.0, 0.0)
+        self.lag = (0.0, 0.0, 0.0)
+
+    def dap_idle(self, flag: bool = True) -> None:
+        self.idle = bool(flag)
+
+    def dap_pass(self, cmd=None) -> None:
+        """One DAP pass at the current time: CDUD += DELCDU; pick jet accelerations for the next 0.1 s."""
+        if cmd is not None:
+            self.dap_load(cmd)
+        if self.idle or self.touchdown is not None:
+            self.u = (0.0, 0.0, 0.0)
+            return
+        if self.crew["attitude_hold"]:
+            # attitude hold with no hand-controller input: hold the current attitude (CDUD := CDU)
+            self.cdud_ = self.gim
+            tgt_rate = (0.0, 0.0, 0.0)
+            lag = (0.0, 0.0, 0.0)
+        else:
+            d = self.delcdu
+            c = self.cdud_
+            self.cdud_ = (wrap_pi(c[0] + d[0]), wrap_pi(c[1] + d[1]), wrap_pi(c[2] + d[2]))
+            tgt_rate = self.omegad
+            lag = self.lag
+        g = self.gim
+        eg = (wrap_pi(g[0] - self.cdud_[0]), wrap_pi(g[1] - self.cdud_[1]), wrap_pi(g[2] - self.cdud_[2]))
+        so, co, sm, cm = sin(g[0]), cos(g[0]), sin(g[2]), cos(g[2])
+        eb = (eg[0] + sm * eg[1] + lag[0], cm * co * eg[1] + so * eg[2] + lag[1], -cm * so * eg[1] + co * eg[2] + lag[2])
+        w = self._rate_estimate()
+        db = radians(self.p["ATT_DEADBAND"])
+        T = self.p["DAP_PERIOD"]
+        wl = radians(self.p["ATT_RATE_LIMIT"])
+        u = []
+        for i in range(3):
+            a = self.alpha[i]
+            err = eb[i]
+            ae = abs(err)
+            if ae <= db:
+                wdes = tgt_rate[i]
+            else:
+                s = sqrt(2.0 * a * (ae - db))
+                wdes = tgt_rate[i] - (s if err > 0 else -s)
+            wdes = min(max(wdes, -wl), wl)
+            ui = (wdes - w[i]) / T
+            u.append(min(max(ui, -a), a))
+        self.u = (u[0], u[1], u[2])
+
+    def _rate_estimate(self):
+        d = self.p["RATE_EST_DELAY"]
+        if d <= 0.0:
+            return self.w
+        self._w_hist.append((self.t, self.w))
+        while len(self._w_hist) > 1 and self._w_hist[1][0] <= self.t - d:
+            self._w_hist.pop(0)
+        return self._w_hist[0][1]
+
+    # ---------------------------------------------------------------- sensors
+    def pipa_counts(self):
+        a, b = self.pipa_acc, self.pipa_base
+        return (int(a[0] // 1.0) - b[0], int(a[1] // 1.0) - b[1], int(a[2] // 1.0) - b[2])
+
+    def zero_pipas(self) -> None:
+        a = self.pipa_acc
+        self.pipa_base = [int(a[0] // 1.0), int(a[1] // 1.0), int(a[2] // 1.0)]
+
+    def radar(self) -> dict:
+        """LR reading now: altitude of the nav base above the surface and one surface-relative velocity
+        component (SM axis cycling Z, Y, X as VSELECT does), with Gaussian noise from self.rng."""
+        p = self.p
+        h = norm(self.r) - self.rm
+        rng = self.rng
+        alt = h + rng.gauss(0.0, p["LR_ALT_SIGMA"] + p["LR_ALT_SIGMA_FRAC"] * abs(h))
+        axis = (2, 1, 0)[self.vsel]
+        self.vsel = (self.vsel + 1) % 3
+        vrel = sub(self.v, cross(self.wm, self.r))
+        return {"alt_m": alt, "vel": (axis, vrel[axis] + rng.gauss(0.0, p["LR_VEL_SIGMA"]))}
+
+    # ------------------------------------------------------------ integration
+    def advance(self, t_s: float) -> None:
+        """Integrate to absolute time t_s (s).  No-op if t_s <= t or after touchdown."""
+        if t_s <= self.t:
+            return
+        if self.touchdown is not None:
+            self.t = t_s
+            return
+        while self.t < t_s - 1e-12:
+            h = min(self.max_step, t_s - self.t)
+            if self.pending:
+                ts = abs(self.pending) / self.p["PULSE_RATE"]
+                if ts < h:
+                    h = max(ts, 1e-6)
+            self._step(h)
+            if self.touchdown is not None:
+                self.t = t_s
+                return
+
+    def _step(self, h: float) -> None:
+        p = self.p
+        # --- throttle slew (pending pulses at PULSE_RATE) and DECA saturation
+        fc0 = self.fc
+        if self.pending:
+            n = p["PULSE_RATE"] * h
+            dn = self.pending if abs(self.pending) <= n else (n if self.pending > 0 else -n)
+            self.pending -= dn
+            lo = -self.manual_pulses
+            hi = self.sat_pulses - self.manual_pulses
+            self.counter = min(max(self.counter + dn, lo), hi)
+        fc1 = self._demand()
+        self.fc = fc1
+        fcm = 0.5 * (fc0 + fc1)
+        # --- first-order engine lag (exact for a constant demand fcm)
+        tau = p["ENGINE_TAU"]
+        f0 = self.f
+        ex = exp(-h / tau)
+        f1 = fcm + (f0 - fcm) * ex
+        favg = fcm + (f0 - fcm) * tau / h * (1.0 - ex)
+        self.f = f1
+        # --- attitude (constant jet acceleration over the step, rate limited)
+        w0 = self.w
+        u = self.u
+        wl = radians(p["ATT_RATE_LIMIT"])
+        w1 = tuple(min(max(w0[i] + u[i] * h, -wl), wl) for i in range(3))
+        wm_ = ((w0[0] + w1[0]) * 0.5, (w0[1] + w1[1]) * 0.5, (w0[2] + w1[2]) * 0.5)
+        g = self.gim
+        so, co, cm = sin(g[0]), cos(g[0]), cos(g[2])
+        sm = sin(g[2])
+        ydot = (co * wm_[1] - so * wm_[2]) / cm
+        zdot = so * wm_[1] + co * wm_[2]
+        xdot = wm_[0] - sm * ydot
+        gim1 = (wrap_pi(g[0] + xdot * h), wrap_pi(g[1] + ydot * h), wrap_pi(g[2] + zdot * h))
+        self.gim = gim1
+        self.w = w1
+        d0 = self._dir
+        d1 = self._thrust_dir(gim1)
+        self._dir = d1
+        dm = add(d0, d1)
+        dm = scale(1.0 / norm(dm), dm)
+        # --- translation: constant thrust acceleration, gravity at the mid-point
+        m0 = self.mass
+        mdot = favg / (self._isp(favg) * p["G0"])
+        m1 = m0 - mdot * h
+        at = favg / (0.5 * (m0 + m1))
+        self.mass = m1
+        r, v = self.r, self.v
+        rmid = (r[0] + v[0] * 0.5 * h, r[1] + v[1] * 0.5 * h, r[2] + v[2] * 0.5 * h)
+        rr = dot(rmid, rmid)
+        k = -self.mu / (rr * sqrt(rr))
+        a = (at * dm[0] + k * rmid[0], at * dm[1] + k * rmid[1], at * dm[2] + k * rmid[2])
+        self.r = (r[0] + v[0] * h + 0.5 * a[0] * h * h, r[1] + v[1] * h + 0.5 * a[1] * h * h,
+                  r[2] + v[2] * h + 0.5 * a[2] * h * h)
+        self.v = (v[0] + a[0] * h, v[1] + a[1] * h, v[2] + a[2] * h)
+        # --- PIPAs: non-gravitational delta-V in pulses (plus bias)
+        kp = 1.0 / p["PIPA_PULSE"]
+        b = self.pipa_bias
+        acc = self.pipa_acc
+        acc[0] += (at * dm[0] + b[0]) * h * kp
+        acc[1] += (at * dm[1] + b[1]) * h * kp
+        acc[2] += (at * dm[2] + b[2]) * h * kp
+        self.t += h
+        self._check_contact()
+
+    def _surface_rel(self):
+        r, v = self.r, self.v
+        rn = norm(r)
+        up = scale(1.0 / rn, r)
+        vrel = sub(v, cross(self.wm, r))
+        vz = dot(vrel, up)
+        vh = norm(sub(vrel, scale(vz, up)))
+        xb = sm_to_nb(self.gim)[0]
+        tilt = degrees(acos(max(-1.0, min(1.0, dot(xb, up)))))
+        return rn - self.rm, vz, vh, tilt
+
+    def _check_contact(self):
+        h, vz, vh, tilt = self._surface_rel()
+        st = sin(radians(tilt))
+        ct = cos(radians(tilt))
+        low = h - self.p["NB_HEIGHT"] * ct - self.p["PAD_RADIUS"] * st
+        rec = {"t_s": self.t, "vz_mps": vz, "vh_mps": vh, "tilt_deg": tilt}
+        if self.contact is None and low <= self.p["PROBE_LENGTH"]:
+            self.contact = rec
+        if low <= 0.0:
+            self.touchdown = rec
+            self.u = (0.0, 0.0, 0.0)
+
+    def state(self) -> dict:
+        """Surface-relative state for logging: h_m (nav base), vz_mps, vh_mps, tilt_deg, thrust_N, mass_kg."""
+        h, vz, vh, tilt = self._surface_rel()
+        vrel = sub(self.v, cross(self.wm, self.r))
+        return {"t_s": self.t, "h_m": h, "vz_mps": vz, "vh_mps": vh, "vy_mps": vrel[1], "vdown_mps": vrel[2],
+                "tilt_deg": tilt, "thrust_N": self.f, "mass_kg": self.mass, "gim": self.gim, "cdud": self.cdud_}
