@@ -34,11 +34,15 @@ def test_sawtooth_formula_and_bound(az):
 
 
 def test_fix_halves_the_maximum_error():
-    az = np.linspace(0.0, 89.0, 1500)
-    before = max(abs(truncation_error(a)[1]) for a in az)
-    after = max(abs(truncation_error(a, fix=True)[1]) for a in az)
-    assert 0.12 < before <= 0.125
-    assert 0.06 < after <= 0.0625
+    # azimuths just below each tooth edge (d = k q - 1 mm): error ~ -(q - 1 mm)
+    def az_for(d):
+        return math.degrees(math.acos(d / D))
+    before = [truncation_error(az_for(k / 8 - 1e-3))[1] for k in range(1, 73, 7)]
+    after = [truncation_error(az_for(k / 16 - 1e-3), fix=True)[1] for k in range(1, 147, 13)]
+    assert all(abs(e + 0.124) < 2e-4 for e in before)
+    assert all(abs(e + 0.0615) < 2e-4 for e in after)
+    az = np.linspace(0.0, 89.0, 300)
+    assert max(abs(truncation_error(a, fix=True)[1]) for a in az) <= 0.0625
     # at 283.7 deg the error is the same (-0.0619 < 1/16): the fix halves the maximum only
     assert abs(truncation_error(283.7, fix=True)[1] - truncation_error(283.7)[1]) < 1e-9
     # 280 deg: 1.6034 m -> 1.5 (err -0.103) before, 1.5625 (err -0.041) after

@@ -43,9 +43,9 @@ def truncation_error(az_deg: float, fix: bool = False, quant_mode: str = "m194",
     return float(st.site_step[1]), float(st.trunc_err[1])
 
 
-def fig4(n: int = 4001, fix: bool = False):
-    az = np.linspace(-90.0, 90.0, n)        # east of north, cos from 0 to 1 and back
-    cosaz = np.cos(np.radians(az))
+def fig4(n: int = 6001, fix: bool = False):
+    cosaz = np.linspace(0.0, 1.0, n)        # uniform in cos(Az), Az north of west (270..360)
+    az = 360.0 - np.degrees(np.arccos(cosaz))
     err = np.array([truncation_error(a, fix=fix)[1] for a in az])
     return az, cosaz, err
 
@@ -71,15 +71,18 @@ def main(outdir: str = "docs/memo194") -> None:
     # Fig. 4 before and after the fix
     az, ca, e0 = fig4()
     _, _, e1 = fig4(fix=True)
-    fig, ax = plt.subplots(figsize=(9, 4.5))
-    ax.plot(ca[az >= 0], e0[az >= 0], ".", ms=1.5, label="Luminary178 (VSL1 after VXSC /LAND/)")
-    ax.plot(ca[az >= 0], e1[az >= 0], ".", ms=1.5, label="M194 fix (2|LAND| before the multiply)")
-    ax.axvline(math.cos(math.radians(283.7)), color="k", lw=0.8, ls="--")
-    ax.text(math.cos(math.radians(283.7)) + 0.01, -0.12, "Apollo 14, Az 283.7 deg")
-    ax.set_xlabel("cos(approach azimuth)")
-    ax.set_ylabel("Y truncation error per 2-s pass (m)")
-    ax.set_title("M194 Fig. 4: landing-site truncation error, radius 1738.090 km, lat -3.67 deg")
-    ax.legend(loc="lower right", fontsize=8)
+    fig, axs = plt.subplots(2, 1, figsize=(9, 7))
+    for ax, lim in ((axs[0], (0.0, 1.0)), (axs[1], (0.20, 0.28))):
+        ax.plot(ca, e0, "-", lw=0.7, label="Luminary178 (VSL1 after VXSC /LAND/): 1/8-m grid")
+        ax.plot(ca, e1, "-", lw=0.7, label="M194 fix (2|LAND| before the multiply): 1/16-m grid")
+        ax.axvline(math.cos(math.radians(283.7)), color="k", lw=0.8, ls="--")
+        ax.set_xlim(*lim)
+        ax.set_xlabel("cos(approach azimuth)")
+        ax.set_ylabel("Y truncation error per pass (m)")
+    axs[0].text(math.cos(math.radians(283.7)) + 0.01, -0.135, "Apollo 14, Az 283.7 deg")
+    axs[0].set_title("M194 Fig. 4: landing-site truncation error, radius 1738.090 km, lat -3.67 deg")
+    axs[1].set_title("zoom: Apollo 14 (-0.062 m; same with the fix since 0.062 < 1/16)")
+    axs[0].legend(loc="lower right", fontsize=8)
     fig.tight_layout()
     fig.savefig(od / "fig4_sawtooth_before_after_fix.png", dpi=120)
     plt.close(fig)
@@ -149,13 +152,14 @@ def main(outdir: str = "docs/memo194") -> None:
     lines.append(f"literal coordinate truncation, LAND_y = -50 m: step {s_c:.4f} m, error {e_c:+.4f} m")
     lines.append("")
     lines.append("| config | redesignation | yaw at P64 terminus (deg) | yaw before final pass (deg) | "
-                 "final-pass gain | final-pass erection | spurious yaw vs fixed (deg) |")
-    lines.append("|---|---|---|---|---|---|---|")
+                 "final-pass gain | final-pass erection | yaw minus fixed-index run (deg) | yaw minus C (deg) |")
+    lines.append("|---|---|---|---|---|---|---|---|")
     for (cfg, name), rr in runs.items():
         ref = runs[("fixed", name)].yaw_terminus_deg
+        refc = runs[("C", name)].yaw_terminus_deg
         g = "-" if rr.final_gain is None else f"{rr.final_gain:.6f}"
         lines.append(f"| {cfg} | {name} | {rr.yaw_terminus_deg:+.2f} | {rr.yaw_before_final_deg:+.2f} | {g} | "
-                     f"{rr.final_erected} | {rr.yaw_terminus_deg - ref:+.2f} |")
+                     f"{rr.final_erected} | {rr.yaw_terminus_deg - ref:+.2f} | {rr.yaw_terminus_deg - refc:+.2f} |")
     lines.append("")
     lines.append(f"no truncation, mistake fixed: yaw at terminus {nofix.yaw_terminus_deg:+.2f} deg")
     lines.append(f"fix (1/16 m), mistake fixed: {fixrun.yaw_terminus_deg:+.2f} deg; fix with B: {fixB.yaw_terminus_deg:+.2f} deg")
