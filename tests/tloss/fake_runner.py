@@ -160,3 +160,10 @@ def synth_trace(tloss: float = 20.0, seed: int = 0, detail: bool = True, seconds
         from executive.trace import SUMMARY_KINDS
         recs = [r for r in recs if r[1] in SUMMARY_KINDS]
     return recs
+
+
+def slow_run(config, trace=None):
+    import time
+
+    time.sleep(0.03)
+    return run(config, trace)
