@@ -485,6 +485,13 @@ class Machine:
                 return j
         return None
 
+    def vacrleas(self, job: Job) -> None:
+        """VACRLEAS (Luminary 173 on): release the job's VAC; it becomes a NOVAC job (low 9 bits FAKEPRET)."""
+        if job.vac:
+            self.vacs[job.vac] = False
+            job.vac = 0
+            job.word = (job.word & ~((1 << self.prio_shift) - 1)) | self.novac_low9
+
     def _ejscan(self, high: int) -> int:
         """EJSCAN: the core set (1..7) with the highest active word strictly above ``high``, or 0."""
         best = 0

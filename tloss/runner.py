@@ -4,6 +4,8 @@ API (stable; the sweep, timeline and check commands build on it):
 
 - ``build_config(scenario=None, program=None, tloss=None, seed=None, **overrides) -> dict``:
   a validated, JSON-serialisable run configuration (raises ``tloss.errors.InputError``).
+  ``tloss`` is a constant percentage that replaces the scenario's TLOSS model; overrides may set
+  ``duration_s``, ``job_cost_scale``, ``lrbypass``, ``tloss_model`` (a [tloss] table) or ``padload``.
 - ``run(config, trace=None) -> dict``: runs one descent and returns the summary dict
   (fields: program, scenario, tloss_percent, seed, sim_end_s, p66{servicer_passes, omissions,
   throttlings, lateness_s{max, mean}}, alarms[{code, t_s}], restarts, rodcomp_max_concurrency,
@@ -12,3 +14,215 @@ API (stable; the sweep, timeline and check commands build on it):
   event trace.
 - ``scenarios() -> list[(name, one_line)]``, ``programs() -> list[(name, one_line)]``.
 """
+from __future__ import annotations
+
+import copy
+import math
+import random
+from decimal import Decimal
+
+from executive.data_tables import Costs, machine_constants
+from executive.machine import Machine
+from executive.trace import Trace
+from executive import ops
+from guidance.erasable import Erasable
+from guidance.findcduw import initcduw
+from guidance.padload import load_pad
+from guidance.servicer import init_state
+from guidance.plant.lm import LM
+from jobs.program import FlightProgram, load_program, program_names, phase_5_4
+
+from . import models
+from .errors import InputError
+from .metrics import summarize
+from .scenario import builtin_names, resolve, validate
+
+TPS = 1_024_000
+TPC = 10_240
+
+
+def scenarios() -> list[tuple[str, str]]:
+    out = []
+    for n in builtin_names():
+        _, raw = resolve(n)
+        out.append((n, raw.get("scenario", {}).get("description", "")))
+    return out
+
+
+def programs() -> list[tuple[str, str]]:
+    return [(n, load_program(n)["meta"]["description"]) for n in program_names()]
+
+
+def _pct(x, what="--tloss") -> float:
+    if isinstance(x, str):
+        try:
+            x = float(Decimal(x))
+        except Exception:
+            raise InputError(f"{what} must be a number, not {x!r}") from None
+    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+        raise InputError(f"{what} must be a finite number, not {x!r}")
+    if not 0 <= x < 100:
+        raise InputError(f"{what} = {x:g} is outside [0, 100)")
+    return float(x)
+
+
+def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides) -> dict:
+    """Resolve a scenario (built-in name or TOML path) and the command-line overrides into a config."""
+    name, raw = resolve(scenario)
+    raw = copy.deepcopy(raw)
+    sc = raw.setdefault("scenario", {}) if isinstance(raw.get("scenario", {}), dict) else raw["scenario"]
+    if program is not None:
+        if program not in program_names():
+            raise InputError(f"unknown program {program!r} (known: {', '.join(program_names())})")
+        sc["program"] = program
+    if seed is not None:
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise InputError(f"--seed must be a non-negative integer, not {seed!r}")
+        sc["seed"] = seed
+    if tloss is not None:
+        raw["tloss"] = {"percent": _pct(tloss)}
+    for k, v in overrides.items():
+        if v is None:
+            continue
+        if k == "duration_s":
+            sc["duration_s"] = v
+        elif k in ("job_cost_scale", "lrbypass", "flundisp"):
+            raw.setdefault("options", {})[k] = v
+        elif k == "tloss_model":
+            raw["tloss"] = v
+        elif k == "padload":
+            raw.setdefault("padload", {}).update(v)
+        else:
+            raise InputError(f"unknown override {k!r}")
+    prog = sc.get("program", "LM131R1")
+    pad_names = load_pad(load_program(prog)["meta"]["padload"]).names() if prog in program_names() else []
+    cfg = validate(raw, program_names(), set(pad_names))
+    cfg["scenario"] = name
+    return cfg
+
+
+def tloss_model(t: dict):
+    """The TLOSS model object of a config's [tloss] table."""
+    if "percent" in t:
+        return models.Constant(models.as_fraction(repr(float(t["percent"]))) / 100)
+    if "profile" in t:
+        return models.Profile([(round(ts * TPS), models.as_fraction(repr(float(p))) / 100) for ts, p in t["profile"]])
+    if "sources" in t:
+        return models.counter_sources([(models.as_fraction(repr(float(s["rate"]))), round(s["start_s"] * TPS),
+                                        None if s["stop_s"] is None else round(s["stop_s"] * TPS))
+                                       for s in t["sources"]])
+    b = t["bursts"]
+    return models.Bursts(b["mct"], round(b["period_ms"] * TPS / 1000), round(b["phase_ms"] * TPS / 1000))
+
+
+def tloss_percent_label(t: dict):
+    """The single TLOSS percentage a summary reports (the constant, or the profile's peak)."""
+    if "percent" in t:
+        return t["percent"]
+    if "profile" in t:
+        return max(p for _, p in t["profile"])
+    if "sources" in t:
+        return sum(s["rate"] for s in t["sources"]) * 12 / TPS * 100
+    b = t["bursts"]
+    return b["mct"] * 12 / (b["period_ms"] * TPS / 1000) * 100
+
+
+def _extra_jobs(m, n, prio):
+    """UPRUPT-like burst: ``n`` NOVAC jobs at ``prio`` that each compute for 2,000 MCT (a load study)."""
+    def handler(m):
+        yield m.w("interrupts", "KEYRUPT")
+        for _ in range(n):
+            yield from m.novac(prio, "EXTRAJOB")
+    m.vectors["UP"] = handler
+    m.request("UP")
+
+
+def _extrajob(m, job):
+    yield ops.work(2000, 40)
+
+
+class Run:
+    """One descent set up from a config; ``execute()`` runs it and returns the summary."""
+
+    def __init__(self, cfg: dict, trace: Trace | None = None):
+        self.cfg = cfg
+        self.trace = trace if trace is not None else Trace(detail=False)
+        prog = load_program(cfg["program"])
+        pad = load_pad(prog["meta"]["padload"])
+        if cfg["padload"]:
+            pad = pad.replace(**{k.replace("/", "_") if not k[0].isdigit() else k[1:] + "_" + k[0]: v
+                                 for k, v in cfg["padload"].items()})
+        self.pad = pad
+        opts = cfg["options"]
+        self.m = m = Machine(tloss_model(cfg["tloss"]), self.trace, Costs(job_scale=opts["job_cost_scale"]))
+        self.lm = lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
+        e = Erasable()
+        init_state(e, pad, lm.r, lm.v, lm.mass, 0, lm.land, lm.wm)
+        initcduw(e)
+        e.UNFC2 = (pad.GHZ, 0.0, 0.0)
+        e.XOVINFLG = False
+        lm.zero_pipas()
+        if not pad.HAS_P66HZ:
+            lm.crew["attitude_hold"] = True       # Luminary 131: the crew flies attitude in P66
+        self.e = e
+        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"])
+        m.entries["EXTRAJOB"] = _extrajob
+        k = machine_constants()["interrupts"]
+        m.start()
+        first_readaccs = 200 * TPC
+        m.start_periodic("T5", k["T5"]["period"], first_readaccs + k["T5"]["phase_after_readaccs"]
+                         - 20 * k["T5"]["period"])
+        m.start_periodic("T4", k["T4"]["period"], k["T4"]["phase"])
+        m.start_periodic("DOWN", k["DOWN"]["period"], k["DOWN"]["phase"])
+        m.tbase[5] = 0
+        m.set_phase(5, phase_5_4())
+        m.schedule_task(200, "READACCS")
+        for ev in cfg["crew"]:
+            m.at(round(ev["t_s"] * TPS), self._crew, ev)
+
+    def _crew(self, ev) -> None:
+        m, fp, lm = self.m, self.fp, self.lm
+        a = ev["action"]
+        fp.sync()
+        m.trace.emit(m.env.now, "crew", a, ev.get("value"))
+        if a == "rod_click":
+            fp.rod_clicks.append(ev["value"])
+            m.request("KEY2")
+        elif a == "throttle":
+            lm.crew["auto_throttle"] = ev["value"] == "auto"
+            if "manual_thrust_N" in ev:
+                lm.crew["manual_thrust_N"] = ev["manual_thrust_N"]
+        elif a == "attitude":
+            lm.crew["attitude_hold"] = ev["value"] == "hold" or not self.pad.HAS_P66HZ
+        elif a == "engine_arm":
+            lm.crew["engine_arm"] = ev["value"]
+        elif a == "proceed":
+            m.request("KEY1")
+        elif a == "extra_jobs":
+            _extra_jobs(m, ev["value"], ev["prio"])
+
+    def execute(self) -> dict:
+        cfg = self.cfg
+        m, fp = self.m, self.fp
+        end = round(cfg["duration_s"] * TPS)
+        after = round(cfg["after_touchdown_s"] * TPS)
+        t = 0
+        stop = end
+        while t < stop:
+            t = min(t + TPS, stop)
+            m.run(t)
+            if fp.touchdown_seen and stop == end:
+                stop = min(end, m.env.now + after)
+        fp.sync()
+        m.finish()
+        s = summarize(self.trace.records)
+        out = {"program": cfg["program"], "scenario": cfg["scenario"],
+               "tloss_percent": tloss_percent_label(cfg["tloss"]), "tloss_model": cfg["tloss"],
+               "seed": cfg["seed"], "sim_end_s": m.env.now / TPS}
+        out.update(s)
+        return out
+
+
+def run(config: dict, trace: Trace | None = None) -> dict:
+    """Run one descent from a config made by build_config; returns the summary dict."""
+    return Run(config, trace).execute()

@@ -1,0 +1,44 @@
+"""Displays that run inside their caller's job (DISPLAY_INTERFACE_ROUTINES MAKEPLAY/REFLASH), and the
+major-mode display job (NEWMODEX's DSPMMJOB).
+
+DISPEX66 = DISPEXIT+3 (LLGE p.808-809, Errata B5): FLUNDISP set -> ENDOFJOB; otherwise VERTDISP
+REFLASH V06N60: MAKEPLAY raises the job to PRIO33 (M9), the display is shown, the previous flashing
+display job is woken and sent to ENDOFJOB (XCHTOEND), and this job sleeps in ENDIDLE holding its core set
+(and, before Luminary 173, its VAC) until the next REFLASH replaces it.
+"""
+from __future__ import annotations
+
+from executive import ops
+
+
+def dispex66(m, job, fp):
+    """DISPEXIT+3 -> VERTDISP -> REFLASH V06N60, then sleep until replaced (or crew response)."""
+    if fp.flundisp:
+        yield ops.END_OP
+        return
+    yield ops.prio(0o33)                       # MAKEPLAY: PRIOCHNG PRIO33
+    yield m.w("jobs", "V06N60")
+    m.trace.emit(m.env.now, "display", job.name, job.id, "V06N60")
+    old = fp.display_job
+    if old is not None:
+        yield from m.jobwake(("V06N60", old))   # XCHTOEND: the old display job ends when next dispatched
+        yield ops.REL_OP
+    if fp.feat["vacrleas"]:
+        m.vacrleas(job)                         # VACRLEAS (173 on): the VAC goes back before sleeping
+    fp.display_job = job.id
+    yield ops.sleep(("V06N60", job.id))
+    # woken: either replaced by the next REFLASH (XCHTOEND -> ENDOFJOB) or a crew PROCEED (STOPFIRE)
+    if fp.proceed_pending and fp.display_job == job.id:
+        fp.proceed_pending = False
+        fp.e.WCHVERT_POSMAX = True             # STOPFIRE (LM131R1): WCHVERT := POSMAX, end the job
+        fp.display_job = None
+    yield ops.END_OP
+
+
+def dspmmjob(m, job, fp):
+    """DSPMMJOB (PHASE_TABLE_MAINTENANCE NEWMODEX): show the new major mode, PRIO30, then end."""
+    yield m.w("jobs", "DSPMMJOB")
+
+
+def register(m, fp) -> None:
+    m.entries["DSPMMJOB"] = lambda m, job: dspmmjob(m, job, fp)

@@ -1,0 +1,39 @@
+"""The SERVICER job (PRIO20, FINDVAC, started by READACCS every 2 s): average-G navigation, the landing
+radar logic, COPYCYCL under INHINT, then LUNLAND's guidance dispatch (LM131R1 SERVICER.agc pp.855-872).
+"""
+from __future__ import annotations
+
+from executive import ops
+from guidance import servicer as nav
+
+from .program import phase_5_servicer
+
+
+def servicer(m, job, fp):
+    """SERVICER: PHASCHNG 16035 .. MUNRVG .. R12 .. COPYCYC .. SERVOUT .. AVGEXIT (= LUNLAND)."""
+    e, pad = fp.e, fp.pad
+    yield from m.phaschng(5, phase_5_servicer())
+    yield m.w("jobs", "SERVICER_TO_AVERAGEG", interp=True)
+    yield m.w("jobs", "AVERAGEG_TO_MUNRETRN", interp=True)
+    nav.average_g(e, pad)
+    if not fp.lrbypass:
+        above = e.HCALC > pad.HLROFF
+        yield m.w("jobs", "LR_ABOVE_HLROFF" if above else "LR_BELOW_HLROFF", interp=True)
+        fp.sync()
+        nav.lr_update(e, pad, fp.lm.radar())
+        # READV: the velocity read job (NOVAC PRIO32), SERVICER p.886
+        yield from m.novac(0o32, "LRVJOB")
+        yield ops.REL_OP
+    yield m.w("jobs", "MUNRETRN_TO_COPYCYC_LRBYPASS", interp=True)
+    # COPYCYC2/COPYCYCL under INHINT (SERVICER p.856, 862)
+    yield ops.INH_OP
+    yield m.w("jobs", "COPYCYCL")
+    nav.copycycl(e, pad)
+    yield ops.REL_OP
+    yield m.w("jobs", "SERVOUT_TAIL", interp=True)
+    from .p66 import lunland
+    yield from lunland(m, job, fp)
+
+
+def register(m, fp) -> None:
+    m.entries["SERVICER"] = lambda m, job: servicer(m, job, fp)

@@ -1,0 +1,23 @@
+"""Crew inputs: the ROD switch through MARKRUPT (KEYRUPT2) -> DESCBITS (LLGE p.817), and PROCEED on the
+flashing V06N60 (KEYRUPT1 -> CHARIN -> the display's second return: STOPFIRE)."""
+from __future__ import annotations
+
+
+def markrupt(m, fp):
+    """DESCBITS: one ROD click: RODCOUNT -1 (descend faster, channel 16 bit 7) or +1 (bit 6)."""
+    yield m.w("interrupts", "MARKRUPT")
+    if fp.rod_clicks:
+        fp.e.RODCOUNT += fp.rod_clicks.pop(0)
+
+
+def keyrupt(m, fp):
+    """PROCEED while V06N60 flashes: wake the display job into STOPFIRE."""
+    yield m.w("interrupts", "KEYRUPT")
+    if fp.display_job is not None:
+        fp.proceed_pending = True
+        yield from m.jobwake(("V06N60", fp.display_job))
+
+
+def register(m, fp) -> None:
+    m.vectors["KEY2"] = lambda m: markrupt(m, fp)
+    m.vectors["KEY1"] = lambda m: keyrupt(m, fp)

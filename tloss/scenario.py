@@ -1,0 +1,263 @@
+"""Scenarios: TOML files naming the program revision, the initial LM state, padload overrides, the crew
+event script, the TLOSS model and the duration.  Loading validates everything and raises
+``tloss.errors.InputError`` with one line naming the problem.
+
+Format (every table optional except [scenario]):
+
+    [scenario]
+    name = "apollo13-p66"
+    description = "one line"
+    program = "LM131R1"           # a preset of jobs/data/programs
+    duration_s = 120.0            # longest simulated time
+    after_touchdown_s = 2.0       # keep running this long after touchdown
+    seed = 1
+
+    [initial]                     # the LM at t = 0 (guidance.plant.lm.LM init keys)
+    h_m = 40.0                    # nav-base height above the surface
+    vz_mps = -1.3                 # up positive
+    vh_mps = 1.0                  # horizontal, downrange  (or vx_down_mps / vy_mps)
+    mass_kg = 7000.0
+
+    [options]
+    lrbypass = false              # LRBYPASS: no radar reads, radar jobs or R12 processing
+    flundisp = false              # FLUNDISP: P66 passes end without a display
+    job_cost_scale = 1.0          # multiplies every [jobs] cost (sensitivity)
+
+    [padload]                     # overrides, listing names: TAUHZ = 5.0, "2LATE466" = 150 ...
+
+    [tloss]                       # one of:
+    percent = 0.0                 #   constant
+    profile = [[0.0, 0.0], [120.0, 60.0]]   #   piecewise linear: [time_s, percent] ...
+    sources = [{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]  # counter inputs, 1 MCT per count
+    bursts = { mct = 128, period_ms = 10.0, phase_ms = 0.0 }   # discrete blocks
+
+    [[crew]]                      # the crew's script, in time order
+    t_s = 20.0
+    action = "rod_click"          # value = +1 (less descent rate) or -1
+    # action = "throttle" value = "auto" | "manual" (manual_thrust_N = ...)
+    # action = "attitude" value = "auto" | "hold"
+    # action = "engine_arm" value = true | false
+    # action = "proceed"          # PROCEED on the flashing V06N60
+    # action = "extra_jobs" value = 8  prio = 0o10   # a burst of extra NOVAC jobs (load study)
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+from .errors import InputError
+
+BUILTIN = Path(__file__).parent / "scenarios"
+
+_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew"}
+_SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "seed"}
+_INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
+         "manual_thrust_N"}
+_OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
+_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs"}
+
+
+def builtin_names() -> list[str]:
+    return sorted(p.stem for p in BUILTIN.glob("*.toml"))
+
+
+def _num(x, what: str, lo=None, hi=None, lo_open=False, hi_open=False) -> float:
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise InputError(f"{what} must be a number, not {x!r}")
+    x = float(x)
+    if not math.isfinite(x):
+        raise InputError(f"{what} must be finite, not {x!r}")
+    if lo is not None and (x < lo or (lo_open and x == lo)):
+        raise InputError(f"{what} = {x:g} is out of range (must be {'>' if lo_open else '>='} {lo:g})")
+    if hi is not None and (x > hi or (hi_open and x == hi)):
+        raise InputError(f"{what} = {x:g} is out of range (must be {'<' if hi_open else '<='} {hi:g})")
+    return x
+
+
+def _keys(tbl, allowed: set, where: str) -> None:
+    if not isinstance(tbl, dict):
+        raise InputError(f"[{where}] must be a table")
+    extra = sorted(set(tbl) - allowed)
+    if extra:
+        raise InputError(f"unknown key {extra[0]!r} in [{where}]")
+
+
+def read_scenario_file(path: str | Path) -> dict:
+    """Parse a scenario file; TOML errors become one-line InputErrors."""
+    p = Path(path)
+    try:
+        with open(p, "rb") as fh:
+            raw = tomllib.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"scenario file not found: {p}") from None
+    except IsADirectoryError:
+        raise InputError(f"scenario path is a directory: {p}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"malformed TOML in {p}: {exc}") from None
+    except UnicodeDecodeError:
+        raise InputError(f"scenario file is not UTF-8 text: {p}") from None
+    return raw
+
+
+def resolve(scenario: str | None) -> tuple[str, dict]:
+    """A built-in name or a file path -> (name, raw TOML dict)."""
+    scenario = scenario or "apollo13-p66"
+    if scenario in builtin_names():
+        return scenario, read_scenario_file(BUILTIN / f"{scenario}.toml")
+    if scenario.endswith(".toml") or "/" in scenario or Path(scenario).is_file():
+        return scenario, read_scenario_file(scenario)
+    raise InputError(f"unknown scenario {scenario!r} (built in: {', '.join(builtin_names())})")
+
+
+def validate(raw: dict, programs: list[str], padload_names) -> dict:
+    """Check a raw scenario dict and return it normalised (JSON-serialisable)."""
+    _keys(raw, _TOP, "top level")
+    sc = raw.get("scenario")
+    if sc is None:
+        raise InputError("missing [scenario] table")
+    _keys(sc, _SCEN, "scenario")
+    out: dict = {}
+    out["name"] = str(sc.get("name", "unnamed"))
+    out["description"] = str(sc.get("description", ""))
+    prog = sc.get("program", "LM131R1")
+    if prog not in programs:
+        raise InputError(f"unknown program {prog!r} (known: {', '.join(programs)})")
+    out["program"] = prog
+    out["duration_s"] = _num(sc.get("duration_s", 120.0), "scenario.duration_s", 0, 3600, lo_open=True)
+    out["after_touchdown_s"] = _num(sc.get("after_touchdown_s", 2.0), "scenario.after_touchdown_s", 0, 600)
+    seed = sc.get("seed", 1)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"scenario.seed must be a non-negative integer, not {seed!r}")
+    out["seed"] = seed
+    init = raw.get("initial", {})
+    _keys(init, _INIT, "initial")
+    oi = {}
+    for k, v in init.items():
+        if k == "cdu_deg":
+            if not isinstance(v, list) or len(v) != 3:
+                raise InputError("initial.cdu_deg must be a list of three angles")
+            oi[k] = [_num(a, "initial.cdu_deg", -360, 360) for a in v]
+        elif k == "h_m":
+            oi[k] = _num(v, "initial.h_m", 0, 20000, lo_open=True)
+        elif k == "mass_kg":
+            oi[k] = _num(v, "initial.mass_kg", 2000, 20000)
+        else:
+            oi[k] = _num(v, f"initial.{k}", -1e5, 1e5)
+    out["initial"] = oi
+    opts = raw.get("options", {})
+    _keys(opts, _OPTS, "options")
+    oo = {"lrbypass": False, "flundisp": False, "job_cost_scale": 1.0}
+    for k in ("lrbypass", "flundisp"):
+        if k in opts:
+            if not isinstance(opts[k], bool):
+                raise InputError(f"options.{k} must be true or false")
+            oo[k] = opts[k]
+    if "job_cost_scale" in opts:
+        oo["job_cost_scale"] = _num(opts["job_cost_scale"], "options.job_cost_scale", 0, 10, lo_open=True)
+    out["options"] = oo
+    pl = raw.get("padload", {})
+    if not isinstance(pl, dict):
+        raise InputError("[padload] must be a table")
+    for k, v in pl.items():
+        if k not in padload_names:
+            raise InputError(f"unknown padload name {k!r}")
+        _num(v, f"padload.{k}")
+    out["padload"] = dict(pl)
+    out["tloss"] = _tloss(raw.get("tloss", {"percent": 0.0}), out["duration_s"])
+    crew = raw.get("crew", [])
+    if not isinstance(crew, list):
+        raise InputError("[[crew]] must be an array of tables")
+    events = []
+    last = -1.0
+    for i, ev in enumerate(crew):
+        _keys(ev, {"t_s", "action", "value", "prio", "manual_thrust_N"}, f"crew #{i + 1}")
+        if "t_s" not in ev or "action" not in ev:
+            raise InputError(f"crew event #{i + 1} needs t_s and action")
+        t = _num(ev["t_s"], f"crew #{i + 1} t_s", 0)
+        if t > out["duration_s"]:
+            raise InputError(f"crew event #{i + 1} at {t:g} s is after the end ({out['duration_s']:g} s)")
+        if t < last:
+            raise InputError(f"crew events are not in time order (#{i + 1} at {t:g} s)")
+        last = t
+        a = ev["action"]
+        if a not in _ACTIONS:
+            raise InputError(f"unknown crew action {a!r} (known: {', '.join(sorted(_ACTIONS))})")
+        e = {"t_s": t, "action": a}
+        v = ev.get("value")
+        if a == "rod_click":
+            if v not in (1, -1) or isinstance(v, bool):
+                raise InputError(f"crew #{i + 1}: rod_click value must be +1 or -1")
+        elif a == "throttle":
+            if v not in ("auto", "manual"):
+                raise InputError(f"crew #{i + 1}: throttle value must be 'auto' or 'manual'")
+            if "manual_thrust_N" in ev:
+                e["manual_thrust_N"] = _num(ev["manual_thrust_N"], f"crew #{i + 1} manual_thrust_N", 0, 50000)
+        elif a == "attitude":
+            if v not in ("auto", "hold"):
+                raise InputError(f"crew #{i + 1}: attitude value must be 'auto' or 'hold'")
+        elif a == "engine_arm":
+            if not isinstance(v, bool):
+                raise InputError(f"crew #{i + 1}: engine_arm value must be true or false")
+        elif a == "extra_jobs":
+            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 20:
+                raise InputError(f"crew #{i + 1}: extra_jobs value must be an integer 1..20")
+            p = ev.get("prio", 0o10)
+            if isinstance(p, bool) or not isinstance(p, int) or not 1 <= p <= 0o37:
+                raise InputError(f"crew #{i + 1}: prio must be an integer 1..31 (octal 01..037)")
+            e["prio"] = p
+        if v is not None:
+            e["value"] = v
+        events.append(e)
+    out["crew"] = events
+    return out
+
+
+def _tloss(t, duration_s: float) -> dict:
+    if not isinstance(t, dict):
+        raise InputError("[tloss] must be a table")
+    _keys(t, {"percent", "profile", "sources", "bursts"}, "tloss")
+    given = [k for k in ("percent", "profile", "sources", "bursts") if k in t]
+    if len(given) != 1:
+        raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts")
+    k = given[0]
+    v = t[k]
+    if k == "percent":
+        return {"percent": _num(v, "tloss.percent", 0, 100, hi_open=True)}
+    if k == "profile":
+        if not isinstance(v, list) or not v:
+            raise InputError("tloss.profile must be a non-empty list of [time_s, percent]")
+        pts = []
+        last = -1.0
+        for p in v:
+            if not isinstance(p, list) or len(p) != 2:
+                raise InputError("tloss.profile points must be [time_s, percent]")
+            ts = _num(p[0], "tloss.profile time", 0)
+            if ts < last:
+                raise InputError(f"tloss.profile times decrease ({last:g} then {ts:g})")
+            last = ts
+            pts.append([ts, _num(p[1], "tloss.profile percent", 0, 100, hi_open=True)])
+        return {"profile": pts}
+    if k == "sources":
+        if not isinstance(v, list) or not v:
+            raise InputError("tloss.sources must be a non-empty list of tables")
+        srcs = []
+        for s in v:
+            _keys(s, {"rate", "start_s", "stop_s"}, "tloss.sources")
+            rate = _num(s.get("rate"), "tloss.sources rate", 0, 85000)
+            a = _num(s.get("start_s", 0.0), "tloss.sources start_s", 0)
+            b = s.get("stop_s")
+            if b is not None:
+                b = _num(b, "tloss.sources stop_s", a)
+            srcs.append({"rate": rate, "start_s": a, "stop_s": b})
+        total = sum(s["rate"] for s in srcs)
+        if total * 12 >= 1_024_000:
+            raise InputError("tloss.sources steal 100 % or more of the processor")
+        return {"sources": srcs}
+    _keys(v, {"mct", "period_ms", "phase_ms"}, "tloss.bursts")
+    mct = _num(v.get("mct"), "tloss.bursts mct", 1, 1e6)
+    per = _num(v.get("period_ms"), "tloss.bursts period_ms", 0, 1e5, lo_open=True)
+    ph = _num(v.get("phase_ms", 0.0), "tloss.bursts phase_ms", 0)
+    if mct * 12 >= per * 1024:
+        raise InputError("tloss.bursts steal 100 % or more of the processor")
+    return {"bursts": {"mct": int(mct), "period_ms": per, "phase_ms": ph}}
