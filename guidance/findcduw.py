@@ -46,9 +46,9 @@ def initcduw(e) -> None:
     e.UNWC2 = (1.0, 0.0, 0.0)
 
 
-def _normunit(v):
+def _normunit(v, maxcomp=_MAXCOMP):
     """NORMUNIT: unit vector, or None on overflow (zero, non-finite or too long for its DP scaling)."""
-    if not all(isfinite(c) for c in v) or max(abs(v[0]), abs(v[1]), abs(v[2])) >= _MAXCOMP:
+    if not all(isfinite(c) for c in v) or max(abs(v[0]), abs(v[1]), abs(v[2])) >= maxcomp:
         return None
     n = norm(v)
     if n < 1e-12:
@@ -93,8 +93,8 @@ def nb2cdusp(x, y, z):
     """NB2CDUSP (p.915-916): gimbal angles (OGA, IGA, MGA) from the commanded axes.
 
     MGA = atan2(X_y, sqrt(1 - X_y^2)); IGA = atan2(-X_z, X_x); OGA = atan2(-Z_y, Y_y), the X_x, X_z, Y_y,
-    Z_y elements being divided by cos(MGA) first.  DVBYCOSM: a division whose operand is not smaller than
-    cos(MGA) is skipped and the (small, <= 0) difference cos(MGA) - |operand| is used, so near MGA = +-90 deg
+    Z_y elements being divided by cos(MGA) first.  DVBYCOSM: a division whose (half-unit) operand is not smaller than
+    cos(MGA) is skipped and the (small, <= 0) difference cos(MGA) - |operand|/2 is used, so near MGA = +-90 deg
     IGA and OGA come out as near-arbitrary multiples of pi/2, as in the listing.
     """
     sm = x[1]
@@ -102,9 +102,11 @@ def nb2cdusp(x, y, z):
     mga = atan2(sm, cm)
 
     def dv(op):
-        if abs(op) < cm:
+        # the listing's operands are half-unit (they contain cos(MGA)/2 as a factor), so the divide is
+        # done when |op|/2 < cos(MGA); otherwise the skipped-divide chaff cos(MGA) - |op|/2 is used.
+        if 0.5 * abs(op) < cm:
             return op / cm
-        return cm - abs(op)
+        return cm - 0.5 * abs(op)
 
     iga = atan2(-dv(x[2]), dv(x[0]))
     oga = atan2(-dv(z[1]), dv(y[1]))
@@ -130,7 +132,7 @@ def findcduw(e, pad, unfc2, cdus, cdud, pngcs_auto: bool = True, engine_on: bool
         _stop(e)
         return stoprate_command(alarms)
     # THRUST DIRECTION FILTER (skipped if UNIT(DELV) overflows)
-    dvu = _normunit(e.DELV)
+    dvu = _normunit(e.DELV, 16384.0)  # DELV: pulses at 2^14 cm/s
     if dvu is not None:
         m = mxv(sm_to_nb(spot), dvu)  # *SMNB*
         gain = pad.GAINFLTR_DOCKED if docked else pad.GAINFLTR

@@ -299,13 +299,14 @@ class LM:
             self.counter = min(max(self.counter + dn, lo), hi)
         fc1 = self._demand()
         self.fc = fc1
-        fcm = 0.5 * (fc0 + fc1)
-        # --- first-order engine lag (exact for a constant demand fcm)
+        # --- first-order engine lag, exact for the demand ramping linearly from fc0 to fc1 over the step
         tau = p["ENGINE_TAU"]
         f0 = self.f
         ex = exp(-h / tau)
-        f1 = fcm + (f0 - fcm) * ex
-        favg = fcm + (f0 - fcm) * tau / h * (1.0 - ex)
+        sl = (fc1 - fc0) / h
+        c0 = f0 - fc0 + sl * tau
+        f1 = fc1 - sl * tau + c0 * ex
+        favg = 0.5 * (fc0 + fc1) - sl * tau + c0 * tau / h * (1.0 - ex)
         self.f = f1
         # --- attitude (constant jet acceleration over the step, rate limited)
         w0 = self.w
