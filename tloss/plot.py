@@ -22,7 +22,10 @@ def targets(path: str) -> list[tuple[str, str]]:
     return [(path, FORMATS[ext.lower()])]
 
 
-def plot_regime(reg: dict, path: str, title: str = "") -> list[str]:
+def plot_regime(reg: dict, path, title: str = "") -> list[str]:
+    """Draw once, save to `path` (a name or a list of names; see ``targets``)."""
+    paths = [path] if isinstance(path, str) else list(path)
+    all_targets = [t for p in paths for t in targets(p)]
     import matplotlib
 
     matplotlib.use("Agg", force=True)
@@ -62,7 +65,7 @@ def plot_regime(reg: dict, path: str, title: str = "") -> list[str]:
         ax.grid(alpha=0.3)
         fig.tight_layout()
         written = []
-        for target, kind in targets(path):
+        for target, kind in all_targets:
             d = os.path.dirname(os.path.abspath(target))
             if not os.path.isdir(d):
                 plt.close(fig)

@@ -9,7 +9,8 @@ Thresholds (over the levels of the grid, successful runs only):
   (omission rate 1; a level with no lateness test at all does not count).
 
 Each threshold also has a *sustained* value: the lowest level from which the condition holds at
-every higher level of the grid too (None if it does not hold at the top level).  When the two
+every higher level of the grid too (None if it does not hold at the top level); for the two
+omission thresholds, levels at which no lateness test was made at all are skipped there.  When the two
 differ the behaviour is not monotonic in TLOSS, and the table says so.
 """
 from __future__ import annotations
@@ -62,12 +63,19 @@ def levels(rows: list[dict]) -> list[dict]:
     return out
 
 
-def _thresh(lv: list[dict], pred) -> dict:
-    hits = [bool(l["runs"] - l["failed"]) and pred(l) for l in lv]
-    first = next((l["tloss_percent"] for l, h in zip(lv, hits) if h), None)
+def _thresh(lv: list[dict], pred, needs_tests: bool) -> dict:
+    """First level where pred holds, and the level from which it holds at every higher level.
+    With `needs_tests`, levels without a single lateness test (or without a successful run) say
+    nothing either way and are skipped for the sustained value."""
+    def defined(l):
+        return bool(l["runs"] - l["failed"]) and (l["passes"] > 0 or not needs_tests)
+
+    first = next((l["tloss_percent"] for l in lv if defined(l) and pred(l)), None)
     sustained = None
-    for l, h in zip(reversed(lv), reversed(hits)):
-        if not h:
+    for l in reversed(lv):
+        if not defined(l):
+            continue
+        if not pred(l):
             break
         sustained = l["tloss_percent"]
     return {"first": first, "sustained": sustained}
@@ -75,9 +83,9 @@ def _thresh(lv: list[dict], pred) -> dict:
 
 def thresholds(lv: list[dict]) -> dict:
     return {
-        "first_omission": _thresh(lv, lambda l: l["omissions"] > 0),
-        "first_01466": _thresh(lv, lambda l: l["alarm_01466"] > 0),
-        "lockout": _thresh(lv, lambda l: l["lockout"]),
+        "first_omission": _thresh(lv, lambda l: l["omissions"] > 0, True),
+        "first_01466": _thresh(lv, lambda l: l["alarm_01466"] > 0, False),
+        "lockout": _thresh(lv, lambda l: l["lockout"], True),
     }
 
 
@@ -133,6 +141,9 @@ def render(reg: dict, title: str = "") -> str:
             f"{rate:>6} {l['alarm_01466']:>5} {other:<14} {l['restarts']:>5} {td:<10} {vz:>8}"
             + (f"  <- {', '.join(m)}" if m else ""))
     lines.append("")
+    none = [l["tloss_percent"] for l in lv if l["passes"] == 0 and l["runs"] > l["failed"]]
+    if none:
+        lines.append(f"no P66 lateness test at all at: {_ranges(none, [l['tloss_percent'] for l in lv])} % TLOSS")
     for key, label in LABELS.items():
         t = th[key]
         if t["first"] is None:
@@ -145,3 +156,15 @@ def render(reg: dict, title: str = "") -> str:
             s += f" (intermittent; sustained from {_pct(t['sustained'])} %)"
         lines.append(s)
     return "\n".join(lines) + "\n"
+
+
+def _ranges(vals: list[float], grid: list[float]) -> str:
+    """'52-60, 64' for values that are runs of consecutive grid levels."""
+    idx = [grid.index(v) for v in vals]
+    parts, start = [], 0
+    for i in range(1, len(idx) + 1):
+        if i == len(idx) or idx[i] != idx[i - 1] + 1:
+            a, b = vals[start], vals[i - 1]
+            parts.append(_pct(a) if a == b else f"{_pct(a)}-{_pct(b)}")
+            start = i
+    return ", ".join(parts)

@@ -383,8 +383,8 @@ def finish(plan, out_dir, entries, manifest, *, ran, skipped, wall, executor, jo
     write_text(os.path.join(out_dir, "regime.json"), json.dumps(reg, indent=1, sort_keys=True) + "\n")
     from . import plot
     title = f"{plan.spec.scenario or 'default scenario'} / {plan.spec.program or 'default program'}"
-    for p in [os.path.join(out_dir, "regime.png"), os.path.join(out_dir, "regime.svg"), *plot_files]:
-        plot.plot_regime(reg, p, title=title)
+    plot.plot_regime(reg, [os.path.join(out_dir, "regime.png"), os.path.join(out_dir, "regime.svg"),
+                           *plot_files], title=title)
     n_ok = sum(1 for r in rows if r["status"] == "ok")
     ran_wall = sum(float(e.get("wall_s") or 0) for e in entries)
     manifest = dict(manifest)

@@ -65,3 +65,18 @@ def test_render_fits_100_columns_and_calls_out_thresholds():
     assert "<- first omission" in text and "first 01466:" in text and "lock-out:" in text
     line = next(l for l in text.splitlines() if "<- first omission" in l)
     assert line.split()[0] == "5.5"
+
+
+def test_levels_without_lateness_tests_are_skipped_for_sustained():
+    rows = [row(0), row(10, om=2), row(20, om=10), row(30, om=9), row(40, om=10),
+            row(50, passes=0), row(60, passes=0, n1466=0)]
+    th = regime.thresholds(regime.levels(rows))
+    assert th["first_omission"] == {"first": 10.0, "sustained": 10.0}
+    assert th["lockout"] == {"first": 20.0, "sustained": 40.0}
+    text = regime.render(regime.regime(rows))
+    assert "no P66 lateness test at all at: 50-60 % TLOSS" in text
+    assert "lock-out:        20 % TLOSS (intermittent; sustained from 40 %)" in text
+
+
+def test_ranges():
+    assert regime._ranges([1.0, 2.0, 3.0, 5.0], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]) == "1-3, 5"

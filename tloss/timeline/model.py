@@ -7,7 +7,9 @@ Tracks:
 - ``jobs``: per job name, the state segments of every instance of that name ('run', 'ready',
   'sleep'); running segments of one name never overlap (one processor);
 - ``tasks`` (task_run..task_end) and ``rupts`` (rupt..rupt_end) per name;
-- ``coresets`` / ``vacs``: which job occupies each core set / VAC (from job_new .. job_end|flush);
+- ``coresets``: core-set occupancy in *lanes* (a job takes the lowest free lane at job_new and keeps
+  it to job_end|flush; physical core sets move under CHANJOB, lanes do not), so the lanes in use
+  are the core sets in use; ``vacs``: which job holds each VAC area (1..5);
 - instants: alarms, omissions, restarts, PIPTIME, lateness tests, touchdown, PRIOCHNG, crew;
 - counters: pools in use, TLOSS %, commanded throttle %.
 """
@@ -122,10 +124,18 @@ def build(records, t_from: int | None = None, t_to: int | None = None) -> Timeli
                          "coreset": f.get("coreset"), "vac": f.get("vac"), "prio": f.get("prio")}
             tl.prio_changes.append({"tick": tick, "job_id": jid, "name": name, "old": None,
                                     "new": f.get("prio")})
-            if f.get("coreset") is not None:
-                pool_open[("coreset", f.get("coreset"), jid)] = tick
-            if f.get("vac"):
-                pool_open[("vac", f.get("vac"), jid)] = tick
+            # core sets move (CHANJOB swaps set 0 with the job's set), so a job is drawn in the
+            # lowest free *lane*: the lanes in use are the core sets in use
+            used = {k[1] for k in pool_open if k[0] == "coreset"}
+            lane = next(i for i in range(len(used) + 1) if i not in used)
+            pool_open[("coreset", lane, jid)] = tick
+            v = f.get("vac")
+            if v:
+                # VACs stay put; one given out again was released untraced (VACRLEAS): close it
+                for key in [k for k in pool_open if k[0] == "vac" and k[1] == v]:
+                    s = pool_open.pop(key)
+                    tl.vacs.setdefault(v, []).append((s, tick, life[key[2]]["name"], key[2]))
+                pool_open[("vac", v, jid)] = tick
         elif kind in ("job_end", "flush"):
             jid = f.get("job_id")
             if jid in life and life[jid]["died"] is None:

@@ -35,7 +35,7 @@ def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
     for n in first_seen_order(tl.jobs):
         job_tid[n] = tid; tracks.append((tid, f"JOB {n}")); tid += 1
     for i in sorted(tl.coresets):
-        cs_tid[i] = tid; tracks.append((tid, f"core set {i}")); tid += 1
+        cs_tid[i] = tid; tracks.append((tid, f"core set lane {i}")); tid += 1
     for i in sorted(tl.vacs):
         vac_tid[i] = tid; tracks.append((tid, f"VAC {i}")); tid += 1
     for order, (t, name) in enumerate(tracks):

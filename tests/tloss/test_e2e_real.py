@@ -1,0 +1,79 @@
+"""End to end with the real runner (skipped until tloss.runner implements its documented API)."""
+import io
+import json
+
+import pytest
+
+from conftest import real_runner_available
+from tloss import cli, timeline
+from tloss.timeline import csvfmt, model, perfetto
+
+pytestmark = pytest.mark.skipif(not real_runner_available(), reason="tloss.runner not implemented yet")
+
+SUMMARY_KEYS = {"program", "scenario", "tloss_percent", "seed", "sim_end_s", "p66", "alarms", "restarts",
+                "rodcomp_max_concurrency", "touchdown", "cpu", "throttle"}
+
+
+@pytest.fixture(scope="module")
+def real_trace():
+    from executive.trace import Trace
+    from tloss import runner
+
+    tr = Trace(detail=True)
+    s = runner.run(runner.build_config(tloss=20, seed=1), trace=tr)
+    return s, tr.records
+
+
+def test_run_json(capsys):
+    assert cli.main(["run", "--json", "--tloss", "10"]) == 0
+    out = capsys.readouterr().out
+    s = json.loads(out)
+    assert SUMMARY_KEYS <= set(s) and s["tloss_percent"] == 10
+    assert cli.main(["run", "--json", "--tloss", "10"]) == 0
+    assert capsys.readouterr().out == out
+
+
+def test_listings(capsys):
+    assert cli.main(["scenarios"]) == 0
+    out = capsys.readouterr().out
+    assert "apollo13-p66" in out and "hover-lr-bypassed" in out
+    assert cli.main(["programs"]) == 0
+    assert "LM131R1" in capsys.readouterr().out
+
+
+def test_real_trace_formats(real_trace):
+    s, recs = real_trace
+    tl = model.build(recs)
+    assert tl.cpu and tl.jobs
+    doc = json.loads(timeline.render("perfetto", recs, meta=s))
+    assert perfetto.overlaps(doc["traceEvents"]) == []
+    back = csvfmt.read(timeline.render("csv", recs))
+    assert len(back) == len(recs)
+    assert back == [(t, k, n, tuple(tuple(x) if isinstance(x, list) else x for x in d)) for t, k, n, d in recs]
+    txt = timeline.render("text", recs, 30 * 1_024_000, 34 * 1_024_000, meta=s)
+    assert max(len(l) for l in txt.splitlines()) <= 100 and "CPU" in txt
+    from test_timeline import parse_vcd
+    vars_, ch = parse_vcd(timeline.render("vcd", recs, meta=s))
+    assert "lgc.cpu.holder" in vars_.values() and ch
+    h = timeline.render("html", recs, meta=s)
+    assert 'id="tl-data"' in h
+
+
+def test_small_real_sweep_process(tmp_path, capsys):
+    d = str(tmp_path / "s")
+    rc = cli.main(["sweep", "--tloss", "0,30", "--jobs", "2", "--out", d])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    assert "TLOSS %" in out
+    import pyarrow.parquet as pq
+    rows = pq.read_table(f"{d}/results.parquet").to_pylist()
+    assert [r["tloss_percent"] for r in rows] == [0.0, 30.0] and all(r["status"] == "ok" for r in rows)
+
+
+@pytest.mark.slow
+def test_small_real_sweep_dask(tmp_path, capsys):
+    d = str(tmp_path / "s")
+    rc = cli.main(["sweep", "--tloss", "0,30", "--executor", "dask", "--jobs", "2", "--out", d])
+    out, err = capsys.readouterr()
+    assert rc == 0, err
+    assert json.load(open(f"{d}/manifest.json"))["status"] == "complete"
