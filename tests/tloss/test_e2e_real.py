@@ -77,3 +77,20 @@ def test_small_real_sweep_dask(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert rc == 0, err
     assert json.load(open(f"{d}/manifest.json"))["status"] == "complete"
+
+
+@pytest.mark.slow
+def test_default_sweep_with_no_arguments(tmp_path):
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "tloss.cli", "sweep"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "first omission:" in r.stdout and "lock-out:" in r.stdout
+    assert r.stdout.count("\n") >= 61 and "\x1b" not in r.stderr  # no progress bar when not a TTY
+    (d,) = [p for p in tmp_path.iterdir() if p.name.startswith("tloss-sweep-")]
+    import pyarrow.parquet as pq
+    rows = pq.read_table(d / "results.parquet").to_pylist()
+    assert len(rows) == 61 and all(r["status"] == "ok" for r in rows)
+    assert len((d / "results.csv").read_text().splitlines()) == 62
