@@ -154,19 +154,76 @@ def _failed_batch(batch, exc) -> list[dict]:
             for rid, _ in batch]
 
 
-def execute(batches: list[list], executor: str, jobs: int, scheduler: str | None, runner: str):
-    """Yield the journal entries of each batch as it completes (completion order)."""
-    if executor == "serial":
-        for b in batches:
-            yield run_batch(b, runner)
-        return
-    if executor == "process":
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+class Engine:
+    """Where batches run: 'serial' (in this process), 'process' (a local ProcessPoolExecutor of
+    `jobs` forkserver processes) or 'dask' (a Dask distributed Client on `scheduler`, or on a
+    LocalCluster of `jobs` single-threaded worker processes).  One code path for all three:
+    ``with Engine(...) as e: for entries in e.map(batches): ...``.  Opening it first means an
+    unreachable scheduler is reported before any file is written."""
 
-        ctx = multiprocessing.get_context("forkserver" if sys.platform != "win32" else "spawn")
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            futs = {pool.submit(run_batch, b, runner): b for b in batches}
+    def __init__(self, executor: str, jobs: int = 1, scheduler: str | None = None,
+                 runner: str = DEFAULT_RUNNER):
+        if executor not in ("serial", "process", "dask"):
+            raise InputError(f"unknown executor {executor!r} (serial, process or dask)")
+        self.executor, self.jobs, self.scheduler, self.runner = executor, max(1, jobs), scheduler, runner
+        self._pool = self._client = self._cluster = None
+
+    @property
+    def workers(self) -> int:
+        if self._client is not None:
+            try:
+                return max(1, sum(self._client.nthreads().values()))
+            except Exception:  # pragma: no cover
+                return self.jobs
+        return 1 if self.executor == "serial" else self.jobs
+
+    def __enter__(self):
+        if self.executor == "process":
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            ctx = multiprocessing.get_context("forkserver" if sys.platform != "win32" else "spawn")
+            self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=ctx)
+        elif self.executor == "dask":
+            import logging
+
+            try:
+                from distributed import Client, LocalCluster
+            except ImportError:  # pragma: no cover
+                raise InputError("--executor dask needs dask[distributed] installed") from None
+            if self.scheduler:
+                try:
+                    self._client = Client(self.scheduler, timeout="5s")
+                except (OSError, TimeoutError, ValueError) as e:
+                    msg = str(e).splitlines()[0] if str(e) else type(e).__name__
+                    raise InputError(f"cannot reach the Dask scheduler at {self.scheduler}: {msg}") from None
+            else:
+                self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True,
+                                             dashboard_address=None, silence_logs=logging.ERROR)
+                self._client = Client(self._cluster)
+        return self
+
+    def __exit__(self, *exc):
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+        if self._client is not None:
+            self._client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+        self._pool = self._client = self._cluster = None
+        return False
+
+    def map(self, batches: list[list]):
+        """Yield the journal entries of each batch as it completes (completion order)."""
+        if not batches:
+            return
+        if self.executor == "serial":
+            for b in batches:
+                yield run_batch(b, self.runner)
+        elif self.executor == "process":
+            from concurrent.futures import as_completed
+
+            futs = {self._pool.submit(run_batch, b, self.runner): b for b in batches}
             try:
                 for f in as_completed(futs):
                     try:
@@ -176,33 +233,10 @@ def execute(batches: list[list], executor: str, jobs: int, scheduler: str | None
             finally:
                 for f in futs:
                     f.cancel()
-        return
-    if executor == "dask":
-        yield from _execute_dask(batches, jobs, scheduler, runner)
-        return
-    raise InputError(f"unknown executor {executor!r} (serial, process or dask)")
-
-
-def _execute_dask(batches, jobs, scheduler, runner):
-    import logging
-
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError:  # pragma: no cover
-        raise InputError("--executor dask needs dask[distributed] installed") from None
-    cluster = None
-    try:
-        if scheduler:
-            try:
-                client = Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError, ValueError) as e:
-                raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
         else:
-            cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-            client = Client(cluster)
-        try:
-            futs = client.map(run_batch, batches, runner=runner, pure=False)
+            from distributed import as_completed
+
+            futs = self._client.map(run_batch, batches, runner=self.runner, pure=False)
             index = {f.key: b for f, b in zip(futs, batches)}
             try:
                 for f in as_completed(futs):
@@ -211,12 +245,7 @@ def _execute_dask(batches, jobs, scheduler, runner):
                     except Exception as e:
                         yield _failed_batch(index[f.key], e)
             finally:
-                client.cancel(futs)
-        finally:
-            client.close()
-    finally:
-        if cluster is not None:
-            cluster.close()
+                self._client.cancel(futs)
 
 
 def batch_size(n_todo: int, workers: int, executor: str) -> int:
@@ -323,6 +352,10 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
             raise InputError(f"the sweep configuration changed since {out_dir} was started "
                              f"({old.get('config_hash', '?')[:19]} != {plan.config_hash[:19]}); "
                              "refusing to resume")
+    entries = read_journal(jpath, repair=True)
+    known = {r["run_id"] for r in plan.runs}
+    done = {e["run_id"] for e in entries if e.get("status") == "ok" and e["run_id"] in known}
+    todo = [r for r in plan.runs if r["run_id"] not in done]
     manifest = {
         "format": FORMAT, "config_hash": plan.config_hash, "sweep": plan.spec.params(),
         "seed_rule": "int.from_bytes(sha256(b'lgc-tloss/seed/<sweep_seed>/<replicate>')[:4], 'big')",
@@ -331,37 +364,34 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
         "files": {"journal": JOURNAL, "parquet": "results.parquet", "csv": "results.csv",
                   "regime": "regime.json", "plot": ["regime.png", "regime.svg"]},
     }
-    try:
-        write_text(mpath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
-    except OSError as e:
-        raise InputError(f"cannot write {mpath}: {e.strerror or e}") from None
-
-    entries = read_journal(jpath, repair=True)
-    known = {r["run_id"] for r in plan.runs}
-    done = {e["run_id"] for e in entries if e.get("status") == "ok" and e["run_id"] in known}
-    todo = [r for r in plan.runs if r["run_id"] not in done]
-    workers = jobs if executor != "serial" else 1
-    bs = batch or batch_size(len(todo), workers, executor)
-    batches = [[(r["run_id"], plan.configs[r["run_id"]]) for r in todo[i:i + bs]]
-               for i in range(0, len(todo), bs)]
     ran = failed = 0
     interrupted = False
-    if progress:
-        progress.start(len(plan.runs), len(done))
-    try:
-        with open(jpath, "a", encoding="utf-8") as jf:
-            for got in execute(batches, executor, jobs, scheduler, runner):
-                append_journal(jf, got)
-                entries.extend(got)
-                ran += len(got)
-                failed += sum(1 for e in got if e["status"] != "ok")
-                if progress:
-                    progress.advance(len(got))
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
+    engine = Engine(executor if todo else "serial", jobs, scheduler, runner)
+    with engine:
+        try:
+            write_text(mpath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+        except OSError as e:
+            raise InputError(f"cannot write {mpath}: {e.strerror or e}") from None
+        workers = engine.workers
+        bs = batch or batch_size(len(todo), workers, executor)
+        batches = [[(r["run_id"], plan.configs[r["run_id"]]) for r in todo[i:i + bs]]
+                   for i in range(0, len(todo), bs)]
         if progress:
-            progress.stop()
+            progress.start(len(plan.runs), len(done))
+        try:
+            with open(jpath, "a", encoding="utf-8") as jf:
+                for got in engine.map(batches):
+                    append_journal(jf, got)
+                    entries.extend(got)
+                    ran += len(got)
+                    failed += sum(1 for e in got if e["status"] != "ok")
+                    if progress:
+                        progress.advance(len(got))
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            if progress:
+                progress.stop()
     wall = time.perf_counter() - t0
     if interrupted:
         return Outcome(out_dir, plan, [], {}, ran, len(done), failed, wall, interrupted=True)

@@ -144,3 +144,18 @@ def test_unwritable_out_dir(tmp_path):
     f.write_text("x")
     with pytest.raises(InputError, match="cannot create"):
         sweep.run_sweep(plan(grid="0"), str(f / "sub"), executor="serial", runner=RUNNER)
+
+
+@pytest.mark.slow  # distributed retries until its 5 s timeout
+def test_unreachable_scheduler_writes_nothing(tmp_path):
+    import socket
+
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()  # a port nobody listens on
+    d = tmp_path / "s"
+    with pytest.raises(InputError, match="cannot reach the Dask scheduler"):
+        sweep.run_sweep(plan(grid="0"), str(d), executor="dask", scheduler=f"tcp://127.0.0.1:{port}",
+                        runner=RUNNER)
+    assert os.listdir(d) == []
