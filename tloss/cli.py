@@ -203,11 +203,14 @@ def cmd_sweep(args) -> int:
         jobs = 1
     if args.scheduler and args.executor != "dask":
         raise InputError("--scheduler needs --executor dask")
-    print(f"tloss sweep: {len(plan.runs)} runs ({len(grid)} TLOSS levels x {args.seeds} seeds), "
-          f"{args.executor} x {jobs}, into {out}", file=sys.stderr)
+    def announce(todo, done, workers):
+        print(f"tloss sweep: {len(plan.runs)} runs ({len(grid)} TLOSS levels x {args.seeds} seeds), "
+              f"{done} already done, {todo} to run on {args.executor} x {workers}, into {out}",
+              file=sys.stderr)
+
     res = sweep.run_sweep(plan, out, executor=args.executor, jobs=jobs, scheduler=args.scheduler,
                           resume=args.resume, batch=args.batch, progress=RichProgress(),
-                          plot_files=[p for p in plot_files])
+                          plot_files=plot_files, announce=announce)
     if res.interrupted:
         print(f"tloss sweep: interrupted after {res.skipped + res.ran} of {len(plan.runs)} runs; "
               f"finish it with the same command and --resume --out {out}", file=sys.stderr)

@@ -327,10 +327,11 @@ def _load_manifest(path: str) -> dict:
 
 def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int = 1,
               scheduler: str | None = None, resume: bool = False, batch: int | None = None,
-              runner: str = DEFAULT_RUNNER, progress=None, plot_files=()) -> Outcome:
+              runner: str = DEFAULT_RUNNER, progress=None, plot_files=(), announce=None) -> Outcome:
     """Run (or finish, with `resume`) the planned sweep into `out_dir`.
 
-    `progress`: None or an object with start(total, done) / advance(n) / stop().
+    `progress`: None or an object with start(total, done) / advance(n) / stop();
+    `announce(todo, done, workers)`: called once the inputs are accepted and the runs start.
     """
     t0 = time.perf_counter()
     try:
@@ -376,6 +377,8 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
         bs = batch or batch_size(len(todo), workers, executor)
         batches = [[(r["run_id"], plan.configs[r["run_id"]]) for r in todo[i:i + bs]]
                    for i in range(0, len(todo), bs)]
+        if announce:
+            announce(len(todo), len(done), workers)
         if progress:
             progress.start(len(plan.runs), len(done))
         try:

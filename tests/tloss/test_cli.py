@@ -175,3 +175,10 @@ def test_internal_errors_are_one_line(capsys, monkeypatch, fake):
     monkeypatch.setattr(r, "run", boom)
     rc, out, err = run_cli(capsys, "run")
     assert rc == 1 and out == "" and err.count("\n") == 1 and "kaput" in err
+
+
+def test_sweep_unwritable_out_is_one_line(capsys, fake, tmp_path):
+    f = tmp_path / "f"
+    f.write_text("x")
+    rc, out, err = run_cli(capsys, "sweep", "--tloss", "0", "--out", str(f / "d"), "--executor", "serial")
+    assert rc == 2 and out == "" and err.count("\n") == 1 and "cannot create output directory" in err
