@@ -94,3 +94,22 @@ def test_default_sweep_with_no_arguments(tmp_path):
     rows = pq.read_table(d / "results.parquet").to_pylist()
     assert len(rows) == 61 and all(r["status"] == "ok" for r in rows)
     assert len((d / "results.csv").read_text().splitlines()) == 62
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fmt", ["text", "perfetto", "vcd", "csv", "html"])
+def test_timeline_byte_identical_across_processes(tmp_path, fmt):
+    import hashlib
+    import os
+    import subprocess
+    import sys
+
+    digests = set()
+    for hs in ("1", "2"):
+        f = tmp_path / f"{hs}.{fmt}"
+        env = dict(os.environ, PYTHONHASHSEED=hs)
+        r = subprocess.run([sys.executable, "-m", "tloss.cli", "timeline", "--tloss", "25", "--format", fmt,
+                            "-o", str(f)], env=env, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        digests.add(hashlib.sha256(f.read_bytes()).hexdigest())
+    assert len(digests) == 1
