@@ -112,6 +112,14 @@ def _write_output(path: str, text: str) -> None:
         raise InputError(f"cannot write {path}: {e.strerror or e}") from None
 
 
+def _check_dir(path: str) -> None:
+    d = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(d):
+        raise InputError(f"cannot write {path}: no directory {d}")
+    if not os.access(d, os.W_OK):
+        raise InputError(f"cannot write {path}: directory {d} is not writable")
+
+
 # --- tloss run -----------------------------------------------------------------------------------
 
 def human_summary(s: dict) -> str:
@@ -159,20 +167,62 @@ def trace_text(records, path: str, meta: dict) -> str:
     fmt = timeline.EXTENSIONS.get(ext)
     if fmt:
         return timeline.render(fmt, records, meta=meta)
-    return "".join(json.dumps([t, k, n, list(d)], separators=(",", ":")) + "\n" for t, k, n, d in records)
+    return None  # the trace-file format (executive.tracefile), written by write_trace_file
+
+
+def write_trace_file(records, path: str, meta: dict) -> None:
+    text = trace_text(records, path, meta)
+    if text is not None:
+        _write_output(path, text)
+        return
+    try:
+        from executive.tracefile import write_trace
+    except ImportError:  # fallback: the same JSON lines without header and end marker
+        _write_output(path, "".join(json.dumps([t, k, n, list(d)], separators=(",", ":")) + "\n"
+                                    for t, k, n, d in records))
+        return
+    try:
+        write_trace(records, path, header=meta)
+    except OSError as e:
+        raise InputError(f"cannot write {path}: {e.strerror or e}") from None
+
+
+def read_trace_file(path: str) -> list:
+    """Records from a trace file: .csv (tloss timeline --format csv) or a trace file
+    (executive.tracefile JSON lines)."""
+    from .timeline import csvfmt
+
+    if path.lower().endswith(".csv"):
+        try:
+            with open(path, encoding="utf-8", newline="") as f:
+                return csvfmt.read(f.read())
+        except OSError as e:
+            raise InputError(f"cannot read {path}: {e.strerror or e}") from None
+        except (KeyError, ValueError, TypeError) as e:
+            raise InputError(f"{path}: not a trace CSV ({e})") from None
+    try:
+        from executive.tracefile import TraceFileError, load_trace
+    except ImportError:
+        raise InputError("reading JSON-lines trace files needs executive.tracefile") from None
+    try:
+        return load_trace(path)
+    except TraceFileError as e:
+        raise InputError(str(e)) from None
 
 
 def cmd_run(args) -> int:
     r = _runner()
     cfg = _build_config(args, args.tloss, args.seed)
     trace = None
+    if args.trace:
+        _check_dir(args.trace)
     if args.trace:  # (a future `--check` also needs the detailed trace here)
         from executive.trace import Trace
 
         trace = Trace(detail=True)
     summary = r.run(cfg, trace=trace) if trace is not None else r.run(cfg)
     if args.trace:
-        _write_output(args.trace, trace_text(trace.records, args.trace, _meta(summary)))
+        write_trace_file(trace.records, args.trace, _meta(summary))
     # post-run checks (issue 6: `tloss run --check`) go here, before the result is printed
     _out(_dump(summary) + "\n" if args.json else human_summary(summary))
     return 0
@@ -243,17 +293,22 @@ def cmd_timeline(args) -> int:
         fmt = timeline.EXTENSIONS.get(os.path.splitext(args.output or "")[1].lower(), "text")
     if args.t_from is not None and args.t_to is not None and args.t_to <= args.t_from:
         raise InputError(f"--to {args.t_to} must be after --from {args.t_from}")
-    if args.output:
-        d = os.path.dirname(os.path.abspath(args.output))
-        if not os.path.isdir(d):
-            raise InputError(f"cannot write {args.output}: no directory {d}")
-    r = _runner()
-    cfg = _build_config(args, args.tloss, args.seed)
-    trace = Trace(detail=True)
-    summary = r.run(cfg, trace=trace)
+    if args.output and args.output != "-":
+        _check_dir(args.output)
+    if args.input:
+        if any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed")):
+            raise InputError("--input renders a recorded trace: drop --scenario/--program/--tloss/--seed")
+        records = read_trace_file(args.input)
+        meta = {"trace": os.path.basename(args.input)}
+    else:
+        r = _runner()
+        cfg = _build_config(args, args.tloss, args.seed)
+        trace = Trace(detail=True)
+        summary = r.run(cfg, trace=trace)
+        records, meta = trace.records, _meta(summary)
     t_from = None if args.t_from is None else round(args.t_from * TICKS_PER_S)
     t_to = None if args.t_to is None else round(args.t_to * TICKS_PER_S)
-    text = timeline.render(fmt, trace.records, t_from, t_to, meta=_meta(summary))
+    text = timeline.render(fmt, records, t_from, t_to, meta=meta)
     if args.output and args.output != "-":
         _write_output(args.output, text)
     else:
@@ -296,8 +351,8 @@ def build_parser() -> Parser:
                        description="Run one scenario and print its summary.",
                        epilog="examples:\n  tloss run\n  tloss run --tloss 25 --json\n"
                               "  tloss run --scenario hover-lr-bypassed --program EARLY-AUTO-P66 --seed 3\n"
-                              "  tloss run --tloss 30 --trace run.csv   (.csv .json .vcd .html .txt, "
-                              "else JSON lines)")
+                              "  tloss run --tloss 30 --trace run.jsonl  (trace file; .csv .json .vcd .html .txt "
+                              "give that timeline format)")
     _scenario_args(r)
     r.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
     r.add_argument("--trace", metavar="FILE", help="also write the detailed event trace to FILE")
@@ -343,13 +398,17 @@ def build_parser() -> Parser:
                               "  tloss timeline --format perfetto -o p66.json   (open in ui.perfetto.dev)\n"
                               "  tloss timeline --format vcd -o p66.vcd          (open in GTKWave)\n"
                               "  tloss timeline --format csv > trace.csv\n"
-                              "  tloss timeline --format html -o p66.html --tloss 30")
+                              "  tloss timeline --format html -o p66.html --tloss 30\n"
+                              "  tloss run --tloss 30 --trace t.jsonl && tloss timeline --input t.jsonl")
     _scenario_args(t)
     t.add_argument("--from", dest="t_from", metavar="S", type=_seconds, help="start of the interval (s)")
     t.add_argument("--to", dest="t_to", metavar="S", type=_seconds, help="end of the interval (s)")
     t.add_argument("--format", choices=("text", "perfetto", "vcd", "csv", "html"),
                    help="output format (default: from the -o extension, else text)")
     t.add_argument("-o", "--output", metavar="FILE", help="write to FILE (atomically) instead of stdout")
+    t.add_argument("--input", metavar="TRACE",
+                   help="render a recorded trace (tloss run --trace FILE: .jsonl trace file or .csv) "
+                        "instead of running a scenario")
     t.set_defaults(func=cmd_timeline)
 
     sc = sub.add_parser("scenarios", help="list the built-in scenarios",

@@ -59,7 +59,7 @@ def test_run_trace_file(capsys, fake, tmp_path, ext):
     if ext == ".csv":
         assert csvfmt.read(text)[0][1] == "tloss"
     elif ext == ".jsonl":
-        recs = [json.loads(l) for l in text.splitlines()]
+        recs = [json.loads(l) for l in text.splitlines() if l.startswith("[")]
         assert recs[0][1] == "tloss" and len(recs) == len(fake.synth_trace(30.0, 0))
     elif ext == ".json":
         assert json.loads(text)["traceEvents"]
@@ -182,3 +182,27 @@ def test_sweep_unwritable_out_is_one_line(capsys, fake, tmp_path):
     f.write_text("x")
     rc, out, err = run_cli(capsys, "sweep", "--tloss", "0", "--out", str(f / "d"), "--executor", "serial")
     assert rc == 2 and out == "" and err.count("\n") == 1 and "cannot create output directory" in err
+
+
+@pytest.mark.parametrize("ext", [".jsonl", ".csv"])
+def test_timeline_from_recorded_trace(capsys, fake, tmp_path, ext):
+    pytest.importorskip("executive.tracefile") if ext == ".jsonl" else None
+    f = tmp_path / f"t{ext}"
+    assert cli.main(["run", "--tloss", "30", "--trace", str(f)]) == 0
+    capsys.readouterr()
+    rc, out, err = run_cli(capsys, "timeline", "--input", str(f), "--format", "csv")
+    assert rc == 0, err
+    back = csvfmt.read(out)
+    want = fake.synth_trace(30.0, 0)
+    assert back == [(t, k, n, tuple(tuple(x) if isinstance(x, list) else x for x in d)) for t, k, n, d in want]
+    rc, out, err = run_cli(capsys, "timeline", "--input", str(f), "--tloss", "3")
+    assert rc == 2 and "--input" in err
+
+
+def test_timeline_input_errors(capsys, tmp_path):
+    rc, out, err = run_cli(capsys, "timeline", "--input", str(tmp_path / "none.csv"))
+    assert rc == 2 and err.count("\n") == 1 and "cannot read" in err
+    bad = tmp_path / "bad.csv"
+    bad.write_text("tick,kind\n1,nosuchkind\n")
+    rc, out, err = run_cli(capsys, "timeline", "--input", str(bad))
+    assert rc == 2 and err.count("\n") == 1 and "not a trace CSV" in err
