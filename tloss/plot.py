@@ -39,7 +39,7 @@ def plot_regime(reg: dict, path, title: str = "") -> list[str]:
     other = [sum(l["other_alarms"].values()) / n for l, n in zip(lv, n_ok)]
     restarts = [l["restarts"] / n for l, n in zip(lv, n_ok)]
     with matplotlib.rc_context({"svg.hashsalt": "lgc-tloss", "font.size": 9}):
-        fig, ax = plt.subplots(figsize=(8, 4.5), dpi=100)
+        fig, ax = plt.subplots(figsize=(8, 4.8), dpi=100)
         ax.plot(x, rate, "o-", color="tab:red", ms=3, label="P66 passes omitted (%)")
         ax.set_xlabel("TLOSS (% of processor time stolen)")
         ax.set_ylabel("omitted passes (%)", color="tab:red")
@@ -60,7 +60,8 @@ def plot_regime(reg: dict, path, title: str = "") -> list[str]:
                             fontsize=7, va="top", color=color)
         h1, l1 = ax.get_legend_handles_labels()
         h2, l2 = ax2.get_legend_handles_labels()
-        ax.legend(h1 + h2, l1 + l2, loc="center right", fontsize=7)
+        ax.legend(h1 + h2, l1 + l2, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4,
+                  fontsize=7, frameon=False)
         ax.set_title(title or "P66 omissions and alarms against TLOSS")
         ax.grid(alpha=0.3)
         fig.tight_layout()
