@@ -260,7 +260,8 @@ def cmd_sweep(args) -> int:
 
     res = sweep.run_sweep(plan, out, executor=args.executor, jobs=jobs, scheduler=args.scheduler,
                           resume=args.resume, batch=args.batch, progress=RichProgress(),
-                          plot_files=plot_files, announce=announce)
+                          plot_files=plot_files, announce=announce,
+                          warn=lambda m: print(f"tloss sweep: warning: {m}", file=sys.stderr))
     if res.interrupted:
         print(f"tloss sweep: interrupted after {res.skipped + res.ran} of {len(plan.runs)} runs; "
               f"finish it with the same command and --resume --out {out}", file=sys.stderr)

@@ -4,7 +4,9 @@ Files in the output directory (all but the journal written atomically: temp file
 ``os.replace``):
 
 - ``manifest.json``: ``format``, ``config_hash`` (sha256 of the canonical JSON of the sweep
-  parameters and of every run's resolved config), ``sweep`` (scenario, program, tloss_grid as
+  parameters, of the model's data files (cost table, machine constants, program revisions,
+  padloads) and of every run's resolved config), ``model_data_hash``, ``model_code_hash`` (a
+  resume after a code change is allowed, with a warning), ``sweep`` (scenario, program, tloss_grid as
   exact decimal strings, seeds, sweep_seed, seed_rule), ``runs`` [{run_id, tloss_percent,
   replicate, seed}], ``versions``, ``status`` ('running', 'complete' or 'incomplete'),
   ``counts`` and ``timing`` (the last two once the sweep ends);
@@ -65,6 +67,36 @@ def _versions() -> dict:
     return v
 
 
+MODEL_PACKAGES = ("executive", "jobs", "tasks", "guidance")
+MODEL_MODULES = ("tloss/runner.py", "tloss/scenario.py", "tloss/models.py", "tloss/metrics.py")
+
+
+def _root() -> str:
+    return os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def fingerprint(kind: str) -> str:
+    """sha256 over the model's data files (kind 'data': every .toml of the model packages: cost
+    table, machine constants, program revisions, padloads) or its code (kind 'code': their .py
+    files and the runner's modules), by relative path and content."""
+    root = _root()
+    files = []
+    for pkg in MODEL_PACKAGES:
+        for dp, dns, fns in os.walk(os.path.join(root, pkg)):
+            dns[:] = sorted(d for d in dns if d != "__pycache__")
+            for fn in fns:
+                if (kind == "data" and fn.endswith(".toml")) or (kind == "code" and fn.endswith(".py")):
+                    files.append(os.path.relpath(os.path.join(dp, fn), root))
+    if kind == "code":
+        files += [m for m in MODEL_MODULES if os.path.exists(os.path.join(root, m))]
+    h = hashlib.sha256()
+    for rel in sorted(files):
+        with open(os.path.join(root, rel), "rb") as f:
+            data = f.read()
+        h.update(rel.replace(os.sep, "/").encode() + b"\0" + hashlib.sha256(data).digest())
+    return "sha256:" + h.hexdigest()
+
+
 @dataclass
 class Spec:
     scenario: str | None = None
@@ -113,7 +145,7 @@ def make_plan(spec: Spec, build_config=None) -> Plan:
                          "program": cfg.get("program") if isinstance(cfg, dict) else None,
                          "scenario": cfg.get("scenario") if isinstance(cfg, dict) else None})
     h = hashlib.sha256()
-    h.update(canonical({"format": FORMAT, "sweep": spec.params()}).encode())
+    h.update(canonical({"format": FORMAT, "sweep": spec.params(), "model_data": fingerprint("data")}).encode())
     for c in parts:
         h.update(b"\n" + c.encode())
     return Plan(spec, runs, configs, "sha256:" + h.hexdigest())
@@ -327,7 +359,8 @@ def _load_manifest(path: str) -> dict:
 
 def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int = 1,
               scheduler: str | None = None, resume: bool = False, batch: int | None = None,
-              runner: str = DEFAULT_RUNNER, progress=None, plot_files=(), announce=None) -> Outcome:
+              runner: str = DEFAULT_RUNNER, progress=None, plot_files=(), announce=None,
+              warn=None) -> Outcome:
     """Run (or finish, with `resume`) the planned sweep into `out_dir`.
 
     `progress`: None or an object with start(total, done) / advance(n) / stop();
@@ -353,6 +386,9 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
             raise InputError(f"the sweep configuration changed since {out_dir} was started "
                              f"({old.get('config_hash', '?')[:19]} != {plan.config_hash[:19]}); "
                              "refusing to resume")
+        if warn and old.get("model_code_hash") not in (None, fingerprint("code")):
+            warn(f"the emulator's code changed since {out_dir} was started: runs done before and "
+                 "after this resume may differ")
     entries = read_journal(jpath, repair=True)
     known = {r["run_id"] for r in plan.runs}
     done = {e["run_id"] for e in entries if e.get("status") == "ok" and e["run_id"] in known}
@@ -362,6 +398,7 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
         "seed_rule": "int.from_bytes(sha256(b'lgc-tloss/seed/<sweep_seed>/<replicate>')[:4], 'big')",
         "runs": [{k: r[k] for k in ("run_id", "tloss_percent", "replicate", "seed")} for r in plan.runs],
         "versions": _versions(), "status": "running",
+        "model_data_hash": fingerprint("data"), "model_code_hash": fingerprint("code"),
         "files": {"journal": JOURNAL, "parquet": "results.parquet", "csv": "results.csv",
                   "regime": "regime.json", "plot": ["regime.png", "regime.svg"]},
     }

@@ -159,3 +159,24 @@ def test_unreachable_scheduler_writes_nothing(tmp_path):
         sweep.run_sweep(plan(grid="0"), str(d), executor="dask", scheduler=f"tcp://127.0.0.1:{port}",
                         runner=RUNNER)
     assert os.listdir(d) == []
+
+
+def test_model_data_change_changes_the_hash(monkeypatch, tmp_path):
+    h0 = plan(grid="0").config_hash
+    monkeypatch.setattr(sweep, "fingerprint", lambda kind: "sha256:other-" + kind)
+    assert plan(grid="0").config_hash != h0
+
+
+def test_fingerprints_are_stable_and_cover_data():
+    assert sweep.fingerprint("data") == sweep.fingerprint("data") != sweep.fingerprint("code")
+    assert sweep.fingerprint("data").startswith("sha256:")
+
+
+def test_code_change_warns_on_resume(tmp_path, monkeypatch):
+    p = plan(grid="0,10")
+    sweep.run_sweep(p, str(tmp_path), executor="serial", runner=RUNNER)
+    real = sweep.fingerprint
+    monkeypatch.setattr(sweep, "fingerprint", lambda kind: "sha256:new" if kind == "code" else real(kind))
+    msgs = []
+    out = sweep.run_sweep(p, str(tmp_path), executor="serial", resume=True, runner=RUNNER, warn=msgs.append)
+    assert out.ran == 0 and len(msgs) == 1 and "code changed" in msgs[0]
