@@ -180,7 +180,12 @@ class Machine:
         self.halted = False
         self._last_p = 0
         for t, f in self.tl.changes():
-            self.trace.emit(t, "tloss", "TLOSS", float(f))
+            # each TLOSS change is recorded at its own tick (records stay in tick order)
+            if t <= self.env.now:
+                self.trace.emit(self.env.now, "tloss", "TLOSS", float(f))
+            else:
+                self.env.timeout(t - self.env.now).callbacks.append(
+                    lambda _e, f=float(f): self.trace.emit(self.env.now, "tloss", "TLOSS", f))
 
     # ------------------------------------------------------------------ time and processor
     @property
