@@ -820,15 +820,29 @@ class Machine:
         self._go()
 
     def spawn(self, prio: int, name: str, *args, findvac=True, fn=None) -> Job:
-        """Create a job from outside any code (a scenario's initial state), at no processor cost."""
-        j = self._create(prio, name, findvac, args, None, fn)
+        """Create a job from outside any code (a scenario's initial state), at no processor cost.
+
+        A full pool is handled as inside code: alarm 1201/1202 and a restart (returns None)."""
         self._charge()
+        try:
+            j = self._create(prio, name, findvac, args, None, fn)
+        except Restart as r:
+            self._enema(r)
+            j = None
         self._go()
         return j
 
     def schedule_task(self, delay_cs: int, name: str, *args, fn=None) -> Task:
-        """Put a task on the Waitlist from outside any code (initial state), at no processor cost."""
-        return self._add_task(delay_cs, name, fn or self.entries[name], args, None)
+        """Put a task on the Waitlist from outside any code (initial state), at no processor cost.
+
+        A full waitlist or a bad delay is handled as inside code: 1203/21204 and a restart (None)."""
+        try:
+            return self._add_task(delay_cs, name, fn or self.entries[name], args, None)
+        except Restart as r:
+            self._charge()
+            self._enema(r)
+            self._go()
+            return None
 
     def run(self, until: int) -> None:
         self.env.run(until=until)
