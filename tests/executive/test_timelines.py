@@ -655,3 +655,25 @@ def test_t5_arriving_while_the_dap_still_runs_is_bailout_32000(jask_mct, bail):
     else:
         assert recs(tr, "alarm") == [] and recs(tr, "dap_bailout") == []
         assert ticks(tr, "rupt", "T5") == [0, 102_400]
+
+
+def test_ninth_spawned_job_is_1202_and_restart_not_an_exception():
+    def j(m, job):
+        yield ops.work(10)
+
+    m, tr = make(J=j)
+    got = [m.spawn(0o10, "J", findvac=False) for _ in range(9)]
+    assert got[-1] is None and all(g is not None for g in got[:8])
+    assert [(r[0], r[2]) for r in recs(tr, "alarm")] == [(0, "31202")]
+    assert ticks(tr, "restart") == [0] and len(recs(tr, "flush")) == 8
+    assert m.schedule_task(0, "J") is None                      # delay 0 from outside: POODOO 21204
+    assert [r[2] for r in recs(tr, "alarm")] == ["31202", "21204"]
+
+
+def test_tloss_changes_are_recorded_at_their_ticks():
+    from tloss.models import Profile
+    m, tr = make(Profile([(0, 0), (5_000, "0.1"), (5_000, "0.3")]))
+    m.run(10_000)
+    m.finish()
+    assert [(r[0], r[3][0]) for r in recs(tr, "tloss")] == [(0, 0.0), (5_000, 0.1), (5_000, 0.3)]
+    assert [r[0] for r in tr.records] == sorted(r[0] for r in tr.records)
