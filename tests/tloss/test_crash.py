@@ -59,3 +59,32 @@ def test_sigkill_serial_then_resume(tmp_path):
 
 def test_sigkill_process_pool_then_resume(tmp_path):
     _check_resume(_kill_midway(tmp_path, "process"))
+
+
+CLI_SCRIPT = """
+import sys
+sys.path.insert(0, {here!r})
+import fake_runner
+import tloss.runner as r
+for n in ("build_config", "scenarios", "programs"):
+    setattr(r, n, getattr(fake_runner, n))
+r.run = fake_runner.slow_run
+from tloss import cli
+sys.exit(cli.main(["sweep", "--tloss", "0:60:1", "--executor", "serial", "--out", {out!r}]))
+"""
+
+
+def test_ctrl_c_exits_130_and_resumes(tmp_path):
+    out = str(tmp_path / "s")
+    proc = subprocess.Popen([sys.executable, "-c", CLI_SCRIPT.format(here=HERE, out=out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    j = os.path.join(out, "journal.jsonl")
+    deadline = time.time() + 60
+    while time.time() < deadline and not (os.path.exists(j) and open(j).read().count("\n") >= 3):
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert stdout == "" and "Traceback" not in stderr and "--resume" in stderr
+    _check_resume(out)
