@@ -81,7 +81,7 @@ def test_ctrl_c_exits_130_and_resumes(tmp_path):
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     j = os.path.join(out, "journal.jsonl")
     deadline = time.time() + 60
-    while time.time() < deadline and not (os.path.exists(j) and open(j).read().count("\n") >= 3):
+    while time.time() < deadline and not (os.path.exists(j) and open(j).read().count("\n") >= 5):
         time.sleep(0.01)
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
