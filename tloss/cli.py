@@ -266,8 +266,9 @@ def cmd_sweep(args) -> int:
         print(f"tloss sweep: interrupted after {res.skipped + res.ran} of {len(plan.runs)} runs; "
               f"finish it with the same command and --resume --out {out}", file=sys.stderr)
         return 130
-    title = (f"regime table: {args.scenario or 'default scenario'} / {args.program or 'default program'}, "
-             f"{len(plan.runs)} runs, config {plan.config_hash[:19]}")
+    first = plan.runs[0]
+    title = (f"regime table: {first.get('scenario') or args.scenario} / {first.get('program') or args.program}, "
+             f"{len(plan.runs)} runs ({args.seeds} per level), config {plan.config_hash[:19]}")
     if args.json:
         _out(_dump(res.regime) + "\n")
     else:

@@ -141,9 +141,12 @@ def make_plan(spec: Spec, build_config=None) -> Plan:
                 raise InputError(f"two grid points give the same run configuration (TLOSS {fmt(t)} %)")
             configs[rid] = cfg
             parts.append(c)
+            def name(key):
+                v = cfg.get(key) if isinstance(cfg, dict) else None
+                return v if isinstance(v, str) else None
+
             runs.append({"run_id": rid, "tloss_percent": fmt(t), "replicate": r, "seed": seed,
-                         "program": cfg.get("program") if isinstance(cfg, dict) else None,
-                         "scenario": cfg.get("scenario") if isinstance(cfg, dict) else None})
+                         "program": name("program"), "scenario": name("scenario")})
     h = hashlib.sha256()
     h.update(canonical({"format": FORMAT, "sweep": spec.params(), "model_data": fingerprint("data")}).encode())
     for c in parts:
@@ -452,7 +455,7 @@ def finish(plan, out_dir, entries, manifest, *, ran, skipped, wall, executor, jo
     reg = regime_mod.regime(rows)
     write_text(os.path.join(out_dir, "regime.json"), json.dumps(reg, indent=1, sort_keys=True) + "\n")
     from . import plot
-    title = f"{plan.spec.scenario or 'default scenario'} / {plan.spec.program or 'default program'}"
+    title = f"{plan.runs[0].get('scenario') or plan.spec.scenario} / {plan.runs[0].get('program') or plan.spec.program}"
     plot.plot_regime(reg, [os.path.join(out_dir, "regime.png"), os.path.join(out_dir, "regime.svg"),
                            *plot_files], title=title)
     n_ok = sum(1 for r in rows if r["status"] == "ok")
