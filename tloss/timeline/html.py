@@ -1,8 +1,8 @@
 """One self-contained HTML file: no network, no CDN; inline CSS, JS and SVG.
 
 A zoomable Gantt of the interval (mouse wheel zooms around the pointer, drag pans, buttons zoom
-and reset) with rows for the CPU, interrupts, tasks and jobs and marker rows for events and P66
-passes; below it, static tables of the P66 pass outcomes, the job priority changes and the
+and reset) with rows for the CPU, interrupts, tasks and jobs and marker rows for events, P66
+passes and PRIOCHNG; below it, static tables of the P66 pass outcomes, the job priority changes and the
 alarms.  The data are embedded as JSON in ``<script type="application/json" id="tl-data">``.
 A Content-Security-Policy forbids every network fetch.  When the script has drawn the Gantt it
 sets ``data-rendered`` on ``<body>`` to the number of slices drawn.
@@ -64,7 +64,7 @@ const C=%COLORS%, M=%MARKS%;
 const NS='http://www.w3.org/2000/svg';
 const svg=document.getElementById('gantt');
 const LW=150, RH=16, TOP=26;
-const rows=D.rows, nmark=2;
+const rows=D.rows, nmark=3;
 const H=TOP+(rows.length+nmark)*RH+8;
 svg.setAttribute('height',H);
 let v0=D.t0, v1=Math.max(D.t1, D.t0+1e-6);
@@ -83,7 +83,7 @@ function draw(){
     const tx=el('text',{x:X,y:TOP-8,'font-size':10,'text-anchor':'middle',fill:'#555'});
     tx.textContent=(+t.toFixed(6))+' s';
   }
-  const labels=['events','P66 passes'].concat(rows.map(r=>r.label));
+  const labels=['events','P66 passes','PRIOCHNG'].concat(rows.map(r=>r.label));
   labels.forEach((l,i)=>{const t=el('text',{x:4,y:TOP+i*RH+12,'font-size':11});t.textContent=l.length>22?l.slice(0,21)+'…':l;});
   // marker rows
   D.marks.forEach(m=>{ if(m[0]<v0||m[0]>v1)return;
@@ -94,6 +94,9 @@ function draw(){
     const c=p.outcome==='ok'?'#27ae60':(p.outcome.indexOf('01466')>=0?'#c0392b':'#e67e22');
     const r=el('circle',{cx:x(p.t_s),cy:TOP+RH+RH/2,r:3,fill:c});
     el('title',{},r).textContent='P66 pass '+p.outcome+' at '+p.t_s.toFixed(4)+' s'; drawn++; });
+  D.prio.forEach(p=>{ if(p.t_s<v0||p.t_s>v1||p.old===null)return;
+    const r=el('rect',{x:x(p.t_s)-1,y:TOP+2*RH+3,width:2,height:RH-6,fill:'#8e44ad'});
+    el('title',{},r).textContent=p.name+' #'+p.job_id+' PRIO '+p.old+' -> '+p.new+' at '+p.t_s.toFixed(4)+' s'; drawn++; });
   rows.forEach((row,i)=>{
     const y=TOP+(i+nmark)*RH+2; let last=null;
     for(const s of row.slices){
