@@ -11,7 +11,7 @@ Files in the output directory (all but the journal written atomically: temp file
   replicate, seed}], ``versions``, ``status`` ('running', 'complete' or 'incomplete'),
   ``counts`` and ``timing`` (the last two once the sweep ends);
 - ``journal.jsonl``: append-only, one JSON object per finished run
-  ({run_id, status: 'ok'|'failed', summary | error, wall_s}), flushed and fsynced after every
+  ({run_id, status: 'ok'|'failed', summary | error (+ traceback), wall_s, cpu_s}), flushed and fsynced after every
   batch.  A torn last line (a crash mid-write) is cut off on resume.  Later entries for the same
   run_id win (a failed run is retried by ``--resume``);
 - ``results.parquet``, ``results.csv``: one row per planned run (schema: tloss.results), rebuilt
@@ -167,12 +167,13 @@ def run_batch(items: list, runner: str = DEFAULT_RUNNER) -> list[dict]:
     fn = _resolve(runner)
     out = []
     for rid, cfg in items:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             s = fn(cfg)
             json.dumps(s, allow_nan=False)
             out.append({"run_id": rid, "status": "ok", "summary": s,
-                        "wall_s": round(time.perf_counter() - t0, 6)})
+                        "wall_s": round(time.perf_counter() - t0, 6),
+                        "cpu_s": round(time.process_time() - c0, 6)})
         except Exception as e:  # a failing run becomes a 'failed' entry, not a dead sweep
             out.append({"run_id": rid, "status": "failed",
                         "error": f"{type(e).__name__}: {e}".splitlines()[0][:500],
@@ -460,12 +461,13 @@ def finish(plan, out_dir, entries, manifest, *, ran, skipped, wall, executor, jo
                            *plot_files], title=title)
     n_ok = sum(1 for r in rows if r["status"] == "ok")
     ran_wall = sum(float(e.get("wall_s") or 0) for e in entries)
+    ran_cpu = sum(float(e.get("cpu_s") or 0) for e in entries)
     manifest = dict(manifest)
     manifest["status"] = "complete" if n_ok == len(rows) else "incomplete"
     manifest["counts"] = {"runs": len(rows), "ok": n_ok, "failed": len(rows) - n_ok,
                           "ran_this_time": ran, "skipped_as_done": skipped}
     manifest["timing"] = {"executor": executor, "workers": jobs, "wall_s": round(wall, 3),
                           "runs_per_s": round(ran / wall, 3) if wall > 0 and ran else None,
-                          "run_wall_s_total": round(ran_wall, 3)}
+                          "run_wall_s_total": round(ran_wall, 3), "run_cpu_s_total": round(ran_cpu, 3)}
     write_text(os.path.join(out_dir, MANIFEST), json.dumps(manifest, indent=1, sort_keys=True) + "\n")
     return Outcome(out_dir, plan, rows, reg, ran, skipped, len(rows) - n_ok, wall)
