@@ -23,6 +23,7 @@ Models:
 """
 from __future__ import annotations
 
+import bisect
 import math
 from fractions import Fraction
 from decimal import Decimal
@@ -101,26 +102,36 @@ class Profile:
             pts.insert(0, (0, pts[0][1]))
         elif pts[0][0] < 0:
             raise ValueError("profile times must be >= 0")
-        # segments (t_a, t_b, f_a, f_b, A(t_a)) with A the integral of (1 - f)
+        # segments (t_a, t_b, f_a, f_b, A(t_a)) with A the integral of (1 - f); for speed each also
+        # carries integers (c0, c1, c2, M) with floor(A(t_a + d)) = (c0 + c1 d - c2 d^2) // M exactly
         segs = []
+        coef = []
         a = Fraction(0)
         for (ta, fa), (tb, fb) in zip(pts, pts[1:]):
             if tb == ta:
                 continue
             segs.append((ta, tb, fa, fb, a))
-            a += (tb - ta) * (1 - (fa + fb) / 2)
+            L = tb - ta
+            q = math.lcm(fa.denominator, fb.denominator)
+            pa, pb = fa.numerator * (q // fa.denominator), fb.numerator * (q // fb.denominator)
+            an, ad = a.numerator, a.denominator
+            M = ad * 2 * L * q
+            coef.append((an * 2 * L * q, M - 2 * L * ad * pa, (pb - pa) * ad, M))
+            a += L * (1 - (fa + fb) / 2)
         self._segs = segs
+        self._coef = coef
         self._tail = (pts[-1][0], pts[-1][1], a)
+        ft = pts[-1][1]
+        self._tailc = (pts[-1][0], a.numerator * ft.denominator, (ft.denominator - ft.numerator) * a.denominator,
+                       a.denominator * ft.denominator)
         self._starts = [s[0] for s in segs]
         self.points = pts
-        self._const = Constant(pts[-1][1]) if not segs else None
 
     # A(t) exact
     def _A(self, t: int) -> Fraction:
         tt, ft, at = self._tail
         if t >= tt:
             return at + (t - tt) * (1 - ft)
-        import bisect
         i = bisect.bisect_right(self._starts, t) - 1
         ta, tb, fa, fb, a = self._segs[i]
         d = t - ta
@@ -128,7 +139,16 @@ class Profile:
         return a + d - (fa * d + (fb - fa) * d * d / (2 * L))
 
     def P(self, t: int) -> int:
-        return math.floor(self._A(t))
+        tt, n0, n1, den = self._tailc
+        if t >= tt:
+            return (n0 + (t - tt) * n1) // den
+        i = bisect.bisect_right(self._starts, t) - 1
+        if i < 0:
+            i = 0
+        c0, c1, c2, M = self._coef[i]
+        d = t - self._starts[i]
+        return (c0 + c1 * d - c2 * d * d) // M
+
 
     def finish(self, t0: int, w: int) -> int:
         x = self.P(t0) + w
@@ -145,30 +165,49 @@ class Profile:
             a_end = a + (tb - ta) * (1 - (fa + fb) / 2)
             if a_end < x:
                 continue
-            # solve a + d - fa d - (fb-fa) d^2/(2L) = x for d in [0, L]
+            # solve a + (1 - fa) d - k d^2 = x for d in [0, L], k = (fb - fa) / (2 L), in the
+            # cancellation-free form d = 2 (x - a) / (c1 + sqrt(c1^2 - 4 k (x - a)))
             L = tb - ta
-            c2 = float((fb - fa) / (2 * L))
+            k = float((fb - fa) / (2 * L))
             c1 = float(1 - fa)
-            c0 = float(a - x)
-            if abs(c2) < 1e-18:
-                d = -c0 / c1
-            else:
-                disc = max(c1 * c1 - 4 * c2 * c0, 0.0)
-                d = (c1 - math.sqrt(disc)) / (2 * c2)
-            t = max(lo, ta + int(math.floor(d)) - 2)
-            # exact correction: smallest integer t with P(t) >= x
-            while math.floor(self._A(t)) >= x and t > lo:
-                t -= 1
-            while math.floor(self._A(t)) < x:
-                t += 1
-            return t
+            xa = float(x - a)
+            d = 2.0 * xa / (c1 + math.sqrt(max(c1 * c1 - 4.0 * k * xa, 0.0)))
+            return self._first_at_least(x, max(lo, ta + int(d)), lo)
         raise AssertionError("unreachable")
+
+    def _first_at_least(self, x: int, guess: int, lo: int) -> int:
+        """The smallest tick t >= lo with P(t) >= x, searched exactly around a close guess."""
+        P = self.P
+        if P(guess) >= x:
+            hi = guess
+            step = 1
+            low = guess - 1
+            while low > lo and P(low) >= x:
+                hi = low
+                step *= 2
+                low = hi - step
+            low = max(low, lo - 1)
+        else:
+            low = guess
+            step = 1
+            hi = guess + 1
+            while P(hi) < x:
+                low = hi
+                step *= 2
+                hi = low + step
+        # invariant: P(low) < x (or low < lo), P(hi) >= x
+        while hi - low > 1:
+            mid = (low + hi) // 2
+            if mid >= lo and P(mid) >= x:
+                hi = mid
+            else:
+                low = mid
+        return max(hi, lo)
 
     def fraction_at(self, t: int) -> Fraction:
         tt, ft, _ = self._tail
         if t >= tt:
             return ft
-        import bisect
         i = bisect.bisect_right(self._starts, t) - 1
         ta, tb, fa, fb, _ = self._segs[i]
         return fa + (fb - fa) * Fraction(t - ta, tb - ta)
