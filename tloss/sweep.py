@@ -377,6 +377,34 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
         raise InputError(f"cannot create output directory {out_dir}: {e.strerror or e}") from None
     if not os.access(out_dir, os.W_OK | os.X_OK):
         raise InputError(f"output directory {out_dir} is not writable")
+    lock = _lock(out_dir)
+    try:
+        return _run_locked(plan, out_dir, executor=executor, jobs=jobs, scheduler=scheduler,
+                           resume=resume, batch=batch, runner=runner, progress=progress,
+                           plot_files=plot_files, announce=announce, warn=warn, t0=t0)
+    finally:
+        os.close(lock)
+
+
+def _lock(out_dir: str) -> int:
+    """An exclusive lock on DIR/.lock for the sweep's lifetime: two sweeps never share a journal."""
+    import fcntl
+
+    path = os.path.join(out_dir, ".lock")
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as e:
+        raise InputError(f"cannot write in {out_dir}: {e.strerror or e}") from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        raise InputError(f"another tloss sweep is running in {out_dir}") from None
+    return fd
+
+
+def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, runner, progress,
+                plot_files, announce, warn, t0):
     mpath, jpath = os.path.join(out_dir, MANIFEST), os.path.join(out_dir, JOURNAL)
     existing = os.path.exists(mpath) or os.path.exists(jpath)
     if existing and not resume:

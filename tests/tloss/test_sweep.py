@@ -52,7 +52,7 @@ def test_serial_sweep_outputs(tmp_path):
     assert reg["thresholds"]["lockout"]["first"] == 40.0
     assert (d / "regime.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"<svg" in (d / "regime.svg").read_bytes()
-    assert not [f for f in os.listdir(d) if f.startswith(".")]
+    assert not [f for f in os.listdir(d) if f.startswith(".") and f != ".lock"]
 
 
 def test_existing_dir_needs_resume(tmp_path):
@@ -158,7 +158,7 @@ def test_unreachable_scheduler_writes_nothing(tmp_path):
     with pytest.raises(InputError, match="cannot reach the Dask scheduler"):
         sweep.run_sweep(plan(grid="0"), str(d), executor="dask", scheduler=f"tcp://127.0.0.1:{port}",
                         runner=RUNNER)
-    assert os.listdir(d) == []
+    assert [f for f in os.listdir(d) if f != ".lock"] == []
 
 
 def test_model_data_change_changes_the_hash(monkeypatch, tmp_path):
@@ -180,3 +180,13 @@ def test_code_change_warns_on_resume(tmp_path, monkeypatch):
     msgs = []
     out = sweep.run_sweep(p, str(tmp_path), executor="serial", resume=True, runner=RUNNER, warn=msgs.append)
     assert out.ran == 0 and len(msgs) == 1 and "code changed" in msgs[0]
+
+
+def test_two_sweeps_never_share_a_directory(tmp_path):
+    fd = sweep._lock(str(tmp_path))
+    try:
+        with pytest.raises(InputError, match="another tloss sweep"):
+            sweep.run_sweep(plan(grid="0"), str(tmp_path), executor="serial", runner=RUNNER)
+    finally:
+        os.close(fd)
+    sweep.run_sweep(plan(grid="0"), str(tmp_path), executor="serial", runner=RUNNER)
