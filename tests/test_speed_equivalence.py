@@ -1,0 +1,72 @@
+"""Speed optimisations must not change behaviour: summaries and full detail traces stay byte-identical
+to the fixtures recorded before optimising (tests/fixtures/speed).
+
+``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
+intended behaviour change; speed optimisations must leave them byte-identical).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+FIXTURES = Path(__file__).parent / "fixtures" / "speed"
+
+CASES = {
+    "hold_rod_const10": dict(scenario="attitude-hold-rod", tloss=10),
+    "ramp_profile": dict(scenario="tloss-ramp", duration_s=70.0),
+    "restart_bursts": dict(scenario="restart-burst", duration_s=40.0,
+                           tloss_model={"bursts": {"mct": 100, "period_ms": 10.0, "phase_ms": 3.0}}),
+    "a13_sources": dict(scenario="apollo13-p66", duration_s=60.0,
+                        tloss_model={"sources": [{"rate": 6400, "start_s": 0.0, "stop_s": 30.0},
+                                                 {"rate": 12800, "start_s": 20.0, "stop_s": None}]}),
+}
+
+
+def observe(name: str) -> dict:
+    """Summary JSON (off and on) and the detail trace's digest for one case."""
+    from executive.trace import Trace
+    from tloss import runner
+    kw = dict(CASES[name])
+    cfg = runner.build_config(kw.pop("scenario"), tloss=kw.pop("tloss", None), **kw)
+    off = json.dumps(runner.run(cfg), sort_keys=True)
+    tr = Trace(detail=True)
+    on = json.dumps(runner.run(cfg, tr), sort_keys=True)
+    h = hashlib.sha256()
+    for r in tr.records:
+        h.update(repr(r).encode())
+        h.update(b"\n")
+    kinds: dict[str, int] = {}
+    for r in tr.records:
+        kinds[r[1]] = kinds.get(r[1], 0) + 1
+    return {"summary_off": off, "summary_on": on, "trace_records": len(tr.records),
+            "trace_sha256": h.hexdigest(), "trace_kinds": dict(sorted(kinds.items())),
+            "trace_head": [repr(r) for r in tr.records[:40]],
+            "trace_tail": [repr(r) for r in tr.records[-20:]]}
+
+
+
+import pytest  # noqa: E402
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_byte_identical(name):
+    want = json.loads((FIXTURES / f"{name}.json").read_text())
+    got = observe(name)
+    assert got["summary_off"] == want["summary_off"]
+    assert got["summary_on"] == want["summary_on"]
+    assert got["trace_records"] == want["trace_records"]
+    assert got["trace_kinds"] == want["trace_kinds"]
+    assert got["trace_head"] == want["trace_head"]
+    assert got["trace_tail"] == want["trace_tail"]
+    assert got["trace_sha256"] == want["trace_sha256"]
+
+
+if __name__ == "__main__":
+    import sys
+    if "--regen" not in sys.argv:
+        sys.exit("usage: test_speed_equivalence.py --regen   (rewrites the fixtures)")
+    FIXTURES.mkdir(parents=True, exist_ok=True)
+    for n in CASES:
+        (FIXTURES / f"{n}.json").write_text(json.dumps(observe(n), indent=1, sort_keys=True) + "\n")
+        print("wrote", n)
