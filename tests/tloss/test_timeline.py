@@ -229,3 +229,14 @@ def test_html_renders_in_headless_chromium(recs, tmp_path):
     import matplotlib.image as mpimg
     img = mpimg.imread(shot)
     assert img[..., :3].std() > 0.05  # not a blank page
+
+
+def test_nan_values_do_not_break_json_outputs():
+    recs = fake_runner.synth_trace(20.0, 0)
+    recs = [(t, k, n, (d[0], float("nan"), d[2])) if k == "throttle" else (t, k, n, d) for t, k, n, d in recs]
+    doc = json.loads(timeline.render("perfetto", recs))
+    thr = [e for e in doc["traceEvents"] if e["ph"] == "C" and e["name"] == "throttle %"]
+    assert thr and all("throttle" not in e["args"] or e["args"]["throttle"] is None for e in thr)
+    hp = _HP()
+    hp.feed(timeline.render("html", recs))
+    assert hp.data_json["rows"]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import html
 import json
 
-from .model import TICKS_PER_S, Timeline, cpu_class, first_seen_order
+from .model import TICKS_PER_S, Timeline, cpu_class, finite, first_seen_order
 
 
 def data(tl: Timeline, meta: dict | None = None) -> dict:
@@ -148,7 +148,7 @@ def render(tl: Timeline, meta: dict | None = None) -> str:
     title = " / ".join(str(meta[k]) for k in ("scenario", "program") if meta.get(k)) or "LGC timeline"
     if meta.get("tloss_percent") is not None:
         title += f", TLOSS {meta['tloss_percent']} %"
-    payload = json.dumps(d, separators=(",", ":"), sort_keys=True).replace("</", "<\\/")
+    payload = json.dumps(finite(d), separators=(",", ":"), sort_keys=True, allow_nan=False).replace("</", "<\\/")
     js = JS.replace("%COLORS%", json.dumps(COLORS)).replace("%MARKS%", json.dumps(MARK_COLORS))
     legend = "".join(f'<span><i style="background:{c}"></i>{html.escape(k)}</span>' for k, c in COLORS.items())
     legend += "".join(f'<span><i style="background:{c}"></i>{html.escape(k)}</span>' for k, c in MARK_COLORS.items())

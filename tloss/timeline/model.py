@@ -245,6 +245,17 @@ def build(records, t_from: int | None = None, t_to: int | None = None) -> Timeli
     return tl
 
 
+def finite(obj):
+    """`obj` with every NaN or infinite float replaced by None (JSON has no NaN)."""
+    if isinstance(obj, float):
+        return obj if obj == obj and obj not in (float("inf"), float("-inf")) else None
+    if isinstance(obj, dict):
+        return {k: finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [finite(v) for v in obj]
+    return obj
+
+
 def first_seen_order(d: dict) -> list:
     """Keys of a track dict in order of their first interval."""
     return sorted(d, key=lambda k: (d[k][0][0] if d[k] else 0, str(k)))

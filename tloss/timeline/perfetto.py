@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import json
 
-from .model import Timeline, cpu_class, first_seen_order
+from .model import Timeline, cpu_class, finite, first_seen_order
 
 US_PER_TICK = 0.9765625  # 1e6 / 1_024_000
 PID = 1
@@ -122,7 +122,7 @@ def render(tl: Timeline, meta: dict | None = None) -> str:
     doc = {"traceEvents": events(tl, meta), "displayTimeUnit": "ms",
            "otherData": {"generator": "lgc-tloss", **(meta or {}),
                          "window_s": [tl.t0 / 1_024_000, tl.t1 / 1_024_000]}}
-    return json.dumps(doc, separators=(",", ":"), sort_keys=True) + "\n"
+    return json.dumps(finite(doc), separators=(",", ":"), sort_keys=True, allow_nan=False) + "\n"
 
 
 def overlaps(trace_events: list[dict]) -> list[tuple]:
