@@ -41,7 +41,6 @@ def guildenstern(m, job, fp):
         g.strtp66a(e, pad)
         fp.sync()
         fp.lm.dap_stoprate()      # STOPRATE: the DAP's copy of the increments and rates
-        fp.lm.dap_idle(False) if fp.t5adr == "PAXIS" else None
     yield from p66_pass(m, job, fp)
 
 
