@@ -102,7 +102,7 @@ def lr_update(e, pad, lr_reading) -> dict:
         dh = lr_reading["alt_m"] - h
         if abs(dh) < pad.DELQFIX + abs(h) / 8.0:
             # LROFF? (SERVICER p.890): if H < HLROFF clear the LR permit flag and skip the update.
-            if h - pad.HLROFF < 0.0:
+            if "HLROFF" in pad and h - pad.HLROFF < 0.0:     # no LROFF? before LM131R1 (PCR 942)
                 e.LRINH = False
                 done["lroff"] = True
             elif h < pad.LRHMAX:

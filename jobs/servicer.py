@@ -17,7 +17,8 @@ def servicer(m, job, fp):
     yield m.w("jobs", "AVERAGEG_TO_MUNRETRN", interp=True)
     nav.average_g(e, pad)
     if not fp.lrbypass:
-        above = e.HCALC > pad.HLROFF
+        # LROFF?/HLROFF came with LM131R1 (PCR 942); Luminary 131 has no HLROFF and reads the radar down to touchdown
+        above = "HLROFF" not in pad or e.HCALC > pad.HLROFF
         yield m.w("jobs", "LR_ABOVE_HLROFF" if above else "LR_BELOW_HLROFF", interp=True)
         fp.sync()
         nav.lr_update(e, pad, fp.lm.radar())
