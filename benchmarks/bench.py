@@ -1,0 +1,180 @@
+"""Speed benchmark (issue 6): the emulator against a bare SimPy loop, in the same process and machine.
+
+Run: ``.venv/bin/python benchmarks/bench.py [--json] [--reps N] [--quick]``.
+
+Rows (wall times are the best of ``--reps`` repetitions, in this process):
+
+- bare SimPy baseline: cost per event of (a) 10 processes each yielding ``env.timeout`` and (b) a bare
+  ``Timeout`` + callback chain (the style the emulator itself uses: no SimPy processes);
+- the benchmark descent: scenario attitude-hold-rod at 10 % constant TLOSS, the after-touchdown time
+  stretched so it simulates ~120 s; wall time with tracing off (``Trace(detail=False)``) and on;
+- emulator cost per event: that wall time (tracing off) / SimPy events processed (counted in a separate
+  run by wrapping ``env.step``), as a ratio to the bare events;  events per simulated second;
+- sweep throughput: runs per second of ``runner.run`` over 12 short (35-s) configs with a
+  ``ProcessPoolExecutor`` of 1 and of 2 workers (pools warmed up first), and the 2-worker scaling
+  efficiency (throughput ratio / 2; 1.0 is linear).
+
+Targets: descent (tracing off) <= 0.1 s; emulator event <= 3x the bare event; efficiency >= 0.9.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import simpy  # noqa: E402
+
+from executive.trace import Trace  # noqa: E402
+from tloss import runner  # noqa: E402
+
+SIM_S = 120.0
+
+
+def best(fn, reps):
+    out = None
+    for _ in range(reps):
+        t = time.perf_counter()
+        r = fn()
+        dt = time.perf_counter() - t
+        if out is None or dt < out[0]:
+            out = (dt, r)
+    return out
+
+
+def bare_processes(n_events=200_000, n_proc=10):
+    env = simpy.Environment()
+    per = n_events // n_proc
+
+    def p(env, k):
+        for _ in range(per):
+            yield env.timeout(k)
+
+    for k in range(n_proc):
+        env.process(p(env, k + 1))
+    env.run()
+    return per * n_proc
+
+
+def bare_callbacks(n_events=200_000, n_chains=10):
+    env = simpy.Environment()
+    left = [n_events]
+
+    def fire(ev, k):
+        if left[0] > 0:
+            left[0] -= 1
+            env.timeout(k).callbacks.append(lambda e, k=k: fire(e, k))
+
+    for k in range(n_chains):
+        env.timeout(k + 1).callbacks.append(lambda e, k=k: fire(e, k + 1))
+    env.run()
+    return n_events + n_chains
+
+
+def descent_config():
+    cfg = runner.build_config("attitude-hold-rod", tloss=10)
+    probe = runner.run(dict(cfg, duration_s=SIM_S))
+    td = probe["touchdown"]
+    if td is not None and td["t_s"] < SIM_S:
+        cfg["after_touchdown_s"] = SIM_S - td["t_s"]
+    cfg["duration_s"] = max(cfg["duration_s"], SIM_S)
+    return cfg
+
+
+def count_events(cfg):
+    r = runner.Run(cfg)
+    env = r.m.env
+    n = [0]
+    step = env.step
+
+    def counted():
+        n[0] += 1
+        step()
+    env.step = counted
+    s = r.execute()
+    return n[0], s["sim_end_s"]
+
+
+def sweep_configs(n=12):
+    return [runner.build_config("attitude-hold-rod", tloss=2 + 2 * i, duration_s=35.0) for i in range(n)]
+
+
+def _noop(_):
+    return os.getpid()
+
+
+def sweep_rate(workers, cfgs, reps):
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        list(ex.map(runner.run, cfgs[:workers]))            # warm up: imports, tables, caches
+        dt, _ = best(lambda: list(ex.map(runner.run, cfgs, chunksize=1)), reps)
+    return len(cfgs) / dt
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--quick", action="store_true", help="skip the sweep rows")
+    a = ap.parse_args(argv)
+    R = a.reps
+    res = {"python": platform.python_version(), "simpy": simpy.__version__, "cpus": os.cpu_count()}
+
+    dt, n = best(bare_processes, R)
+    res["bare_process_event_us"] = dt / n * 1e6
+    dt, n = best(bare_callbacks, R)
+    res["bare_callback_event_us"] = dt / n * 1e6
+
+    cfg = descent_config()
+    runner.run(cfg)                                           # warm caches (tables, imports)
+    off, s = best(lambda: runner.run(cfg), R)
+    on, _ = best(lambda: runner.run(cfg, Trace(detail=True)), R)
+    events, sim_s = count_events(cfg)
+    res.update(descent_sim_s=sim_s, descent_wall_off_s=off, descent_wall_on_s=on,
+               realtime_factor_off=sim_s / off, events=events, events_per_sim_s=events / sim_s,
+               emu_event_us=off / events * 1e6)
+    res["emu_vs_bare_callback"] = res["emu_event_us"] / res["bare_callback_event_us"]
+    res["emu_vs_bare_process"] = res["emu_event_us"] / res["bare_process_event_us"]
+
+    if not a.quick:
+        cfgs = sweep_configs()
+        r1 = sweep_rate(1, cfgs, max(1, R // 2))
+        r2 = sweep_rate(2, cfgs, max(1, R // 2))
+        res.update(sweep_runs_per_s_1=r1, sweep_runs_per_s_2=r2, sweep_efficiency_2=r2 / r1 / 2)
+
+    res["targets"] = {"descent_off_le_0.1s": res["descent_wall_off_s"] <= 0.1,
+                      "emu_event_le_3x_bare": res["emu_vs_bare_callback"] <= 3.0}
+    if "sweep_efficiency_2" in res:
+        res["targets"]["sweep_within_10pct_linear"] = res["sweep_efficiency_2"] >= 0.9
+
+    if a.json:
+        print(json.dumps(res, indent=1))
+        return
+    rows = [
+        ("bare SimPy: 10 processes, yield timeout", f"{res['bare_process_event_us']:.2f} us/event", ""),
+        ("bare SimPy: Timeout + callback", f"{res['bare_callback_event_us']:.2f} us/event", "1.00x (baseline)"),
+        ("emulator, tracing off", f"{res['emu_event_us']:.2f} us/event",
+         f"{res['emu_vs_bare_callback']:.2f}x cb, {res['emu_vs_bare_process']:.2f}x proc"),
+        ("events per simulated second", f"{res['events_per_sim_s']:.0f}", f"{events} in {sim_s:.1f} s"),
+        (f"descent {sim_s:.0f} s @10 %, tracing off", f"{off * 1000:.1f} ms",
+         f"{res['realtime_factor_off']:.0f}x real time"),
+        (f"descent {sim_s:.0f} s @10 %, tracing on", f"{on * 1000:.1f} ms", f"{on / off:.2f}x off"),
+    ]
+    if "sweep_efficiency_2" in res:
+        rows += [("sweep, 1 worker (12 x 35-s runs)", f"{res['sweep_runs_per_s_1']:.2f} runs/s", ""),
+                 ("sweep, 2 workers", f"{res['sweep_runs_per_s_2']:.2f} runs/s",
+                  f"{res['sweep_efficiency_2']:.2f} of linear")]
+    w = max(len(r[0]) for r in rows)
+    print(f"python {res['python']}, simpy {res['simpy']}, {res['cpus']} cpus")
+    for r in rows:
+        print(f"{r[0]:<{w}}  {r[1]:>18}  {r[2]}")
+    print("targets: " + ", ".join(f"{k} {'OK' if v else 'FAIL'}" for k, v in res["targets"].items()))
+
+
+if __name__ == "__main__":
+    main()
