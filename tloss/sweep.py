@@ -161,6 +161,17 @@ def _resolve(runner: str):
     return getattr(importlib.import_module(mod), attr)
 
 
+def _finite(obj):
+    """NaN and infinities (no JSON for them) become None."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    return obj
+
+
 def run_batch(items: list, runner: str = DEFAULT_RUNNER) -> list[dict]:
     """Run a batch of (run_id, config) pairs; return one journal entry per run.  Module-level so
     that process pools and Dask workers can import it; never raises for a failing run."""
@@ -169,8 +180,8 @@ def run_batch(items: list, runner: str = DEFAULT_RUNNER) -> list[dict]:
     for rid, cfg in items:
         t0, c0 = time.perf_counter(), time.process_time()
         try:
-            s = fn(cfg)
-            json.dumps(s, allow_nan=False)
+            s = _finite(fn(cfg))
+            json.dumps(s, allow_nan=False)  # a summary must be plain JSON
             out.append({"run_id": rid, "status": "ok", "summary": s,
                         "wall_s": round(time.perf_counter() - t0, 6),
                         "cpu_s": round(time.process_time() - c0, 6)})

@@ -167,3 +167,9 @@ def slow_run(config, trace=None):
 
     time.sleep(0.03)
     return run(config, trace)
+
+
+def nan_run(config, trace=None):
+    s = run(config, trace)
+    s["p66"]["lateness_s"]["mean"] = float("nan")
+    return s

@@ -190,3 +190,10 @@ def test_two_sweeps_never_share_a_directory(tmp_path):
     finally:
         os.close(fd)
     sweep.run_sweep(plan(grid="0"), str(tmp_path), executor="serial", runner=RUNNER)
+
+
+def test_nan_in_a_summary_becomes_null(tmp_path):
+    out = sweep.run_sweep(plan(grid="0", seeds=1), str(tmp_path), executor="serial", runner="fake_runner:nan_run")
+    assert out.failed == 0
+    rows = pq.read_table(tmp_path / "results.parquet").to_pylist()
+    assert rows[0]["p66.lateness_s.mean"] is None and rows[0]["p66.lateness_s.max"] is not None
