@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import bisect
 from dataclasses import dataclass, field
+from heapq import heappush
 
 import simpy
 
@@ -36,6 +37,20 @@ from .trace import Trace
 
 W, CHK, INH, REL, PRIO, END, SLEEP, DELAY, JASK = range(9)
 NEVER = 1 << 62
+_NORMAL = 1                    # simpy.events.NORMAL: the priority env.timeout schedules with
+
+
+class _Wake:
+    """A minimal SimPy event for the hot paths: what ``env.timeout(d, value)`` + one callback does,
+    without Timeout's checks.  It goes on the same heap with the same (time, priority, eid) key, so
+    the event order is exactly that of ``env.timeout``."""
+
+    __slots__ = ("callbacks", "_value", "_ok")
+
+    def __init__(self, value, cb):
+        self.callbacks = [cb]
+        self._value = value
+        self._ok = True
 
 
 class Restart(Exception):
@@ -241,11 +256,11 @@ class Machine:
         if target >= NEVER // 2:
             self._gen += 1
             return
-        now = self.env.now
+        env = self.env
+        now = env._now
         t = self.tl.finish(now, target)
         self._gen += 1
-        ev = self.env.timeout(t - now, self._gen)
-        ev.callbacks.append(self._on_done)
+        heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(self._gen, self._on_done)))
 
     def _on_done(self, ev) -> None:
         if ev._value != self._gen or self.halted:
@@ -375,16 +390,21 @@ class Machine:
             self.trace.emit(self.env.now, "rupt_end", a.vector, a.vector)
 
     def _jask_end(self) -> None:
+        if self._detail:
+            self.trace.emit(self.env.now, "jask_end", self.jask.vector, self.jask.vector)
         self.jask = None
         self._begin(self._top())
 
     def start_periodic(self, vector: str, period: int, first: int) -> None:
         """A counter that requests ``vector`` every ``period`` ticks from tick ``first`` on."""
+        env = self.env
+        queue = env._queue
+        eid = env._eid
+
         def fire(ev, vector=vector, period=period):
             if self.halted:
                 return
-            nxt = self.env.timeout(period)
-            nxt.callbacks.append(fire)
+            heappush(queue, (env._now + period, _NORMAL, next(eid), _Wake(None, fire)))
             self.request(vector)
         ev = self.env.timeout(first - self.env.now)
         ev.callbacks.append(fire)
@@ -628,8 +648,11 @@ class Machine:
         if not self.tasks:
             return
         g = self._t3_gen
-        ev = self.env.timeout(max(0, self.tasks[0].due - self.env.now))
-        ev.callbacks.append(lambda _e: self.request("T3") if g == self._t3_gen and not self.halted else None)
+        env = self.env
+        now = env._now
+        heappush(env._queue, (now + max(0, self.tasks[0].due - now), _NORMAL, next(env._eid),
+                              _Wake(None, lambda _e: self.request("T3") if g == self._t3_gen
+                                    and not self.halted else None)))
 
     def waitlist(self, delay_cs: int, name: str, *args, fn=None, cost="WAITLIST"):
         """WAITLIST (WAITLIST.agc): schedule task ``name`` ``delay_cs`` from now; returns INHINTed."""
