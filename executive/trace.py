@@ -45,6 +45,7 @@ _K = [
     Kind("relint", ("job_id",), False, "the running job releases INHINT"),
     Kind("rupt", ("vector",), False, "an interrupt is taken (name = T3, T4, T5, T6, DOWN, KEY1, KEY2, RADAR)"),
     Kind("rupt_end", ("vector",), False, "an interrupt's code ends (RESUME)"),
+    Kind("jask_end", ("vector",), False, "the DAP jask (the rest of a T5RUPT after its front end) ends"),
     # --- executive -------------------------------------------------------------------------------
     Kind("job_new", ("job_id", "coreset", "vac", "prio", "word"), True,
          "NOVAC/FINDVAC created job `name` in core set `coreset` (vac = 1..5 or 0 for NOVAC) with "
@@ -76,6 +77,11 @@ _K = [
     Kind("omission", ("job_id", "old_cntthrot", "alarm"), True, "P66 pass omitted (RODFLAG cleared)"),
     Kind("rodcomp", ("job_id", "phase"), True,
          "a job enters (phase 'enter') RODCOMP or reaches its THROTTLE call (phase 'throttle')"),
+    Kind("p64_pass", ("job_id", "tgo_s", "phase_switched", "tredes", "gain"), True,
+         "a P64 guidance pass computed its outputs (tgo after TTF/8CL; phase_switched: EXTLOGIC switched to "
+         "P66 on this, the final P64 pass; TREDES of V06N64; gain: the CGCALC gain used, None if not erected)"),
+    Kind("p64_handover", ("job_id", "p64_passes"), True,
+         "the first pass after the phase switch goes to STARTP66 (automatic entry to P66)"),
     Kind("throttle", ("job_id", "fc_pct", "pulses"), True,
          "THROTTLE: commanded thrust in % of maximum, THRUST counter pulses sent"),
     Kind("attitude", ("job_id",), False, "FINDCDUW issued an attitude command to the DAP"),
