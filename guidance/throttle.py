@@ -51,7 +51,9 @@ def throttle(e, pad, time_cs: int, measured_mps2: float, p66: bool = True) -> tu
     e.FCODD = fcodd
     e.FCOLD = float(trunc(fcodd))
     e.FP = fp
-    pif = int(trunc(fcodd - fp))
+    # PIF's integer pulses live in one 15-bit word: saturate (estimated: two jobs interleaving in RODCOMP,
+    # EARLY-AUTO-P66 under TLOSS, can otherwise drive FP/FWEIGHT to a float overflow)
+    pif = max(-pad.POSMAX, min(pad.POSMAX, int(trunc(fcodd - fp))))
     e.PIF = pif
     e.PIFPSET = pifpset
     pulses = pif + pifpset
