@@ -196,20 +196,20 @@ class Machine:
         self._last_p = 0
         for t, f in self.tl.changes():
             # each TLOSS change is recorded at its own tick (records stay in tick order)
-            if t <= self.env.now:
-                self.trace.emit(self.env.now, "tloss", "TLOSS", float(f))
+            if t <= self.env._now:
+                self.trace.emit(self.env._now, "tloss", "TLOSS", float(f))
             else:
-                self.env.timeout(t - self.env.now).callbacks.append(
-                    lambda _e, f=float(f): self.trace.emit(self.env.now, "tloss", "TLOSS", f))
+                self.env.timeout(t - self.env._now).callbacks.append(
+                    lambda _e, f=float(f): self.trace.emit(self.env._now, "tloss", "TLOSS", f))
 
     # ------------------------------------------------------------------ time and processor
     @property
     def now(self) -> int:
-        return self.env.now
+        return self.env._now
 
     def time_cs(self) -> int:
         """TIME2/TIME1 in centiseconds, as the LGC reads it (truncated)."""
-        return self.env.now // self.TPC
+        return self.env._now // self.TPC
 
     def _top(self) -> Activity:
         return self.rupt or self.jask or self.cur
@@ -217,7 +217,7 @@ class Machine:
     def _charge(self) -> None:
         """Account the processor time the top activity has had since its interval began."""
         a = self.rupt or self.jask or self.cur
-        p = self.tl.P(self.env.now)
+        p = self.tl.P(self.env._now)
         dp = p - a.p0
         if dp:
             a.p0 = p
@@ -233,7 +233,7 @@ class Machine:
                     a.done += dp
 
     def _begin(self, a: Activity) -> None:
-        a.p0 = self.tl.P(self.env.now)
+        a.p0 = self.tl.P(self.env._now)
 
     def _at_check(self, a: Activity) -> bool:
         """True if the running job stands at a NEWJOB check point of interpretive code."""
@@ -252,7 +252,7 @@ class Machine:
             label = "EXEC" if a.pre else a.name
             if label != self._hold_last:
                 self._hold_last = label
-                self.trace.emit(self.env.now, "hold", label, a.level, a.id)
+                self.trace.emit(self.env._now, "hold", label, a.level, a.id)
         if target >= NEVER // 2:
             self._gen += 1
             return
@@ -329,18 +329,18 @@ class Machine:
             a.gran = op[2]
             a.done = 0
             a.skip = -1
-            a.p0 = self.tl.P(self.env.now)
+            a.p0 = self.tl.P(self.env._now)
         elif code == CHK:
             if a is self.cur and self.newjob > 0:
                 self._chang()
         elif code == INH:
             a.inhint = True
             if self._detail and a.kind == "JOB":
-                self.trace.emit(self.env.now, "inhint", a.name, a.id)
+                self.trace.emit(self.env._now, "inhint", a.name, a.id)
         elif code == REL:
             a.inhint = False
             if self._detail and a.kind == "JOB":
-                self.trace.emit(self.env.now, "relint", a.name, a.id)
+                self.trace.emit(self.env._now, "relint", a.name, a.id)
         elif code == PRIO:
             self._priochng(a, op[1])
         elif code == END:
@@ -358,23 +358,23 @@ class Machine:
         fn = self.vectors.get(v)
         if v == "T5" and self.jask is not None:
             # PAXIS finds DAPZRUPT positive: the previous DAP pass is still running
-            self.trace.emit(self.env.now, "dap_bailout", "T5")
+            self.trace.emit(self.env._now, "dap_bailout", "T5")
             self._bailout(self.codes["dap_overrun"])
         if fn is None:
             return
         r = Activity("RUPT", "RUPT:" + v, fn(self), 1)
         r.vector = v
         r.inhint = True
-        r.p0 = self.tl.P(self.env.now)
+        r.p0 = self.tl.P(self.env._now)
         self.rupt = r
         if self._detail:
-            self.trace.emit(self.env.now, "rupt", v, v)
+            self.trace.emit(self.env._now, "rupt", v, v)
 
     def _rupt_end(self) -> None:
         r = self.rupt
         self.rupt = None
         if self._detail:
-            self.trace.emit(self.env.now, "rupt_end", r.vector, r.vector)
+            self.trace.emit(self.env._now, "rupt_end", r.vector, r.vector)
         self._begin(self._top())
 
     def _to_jask(self, a: Activity) -> None:
@@ -387,11 +387,11 @@ class Machine:
         self.rupt = None
         self.jask = a
         if self._detail:
-            self.trace.emit(self.env.now, "rupt_end", a.vector, a.vector)
+            self.trace.emit(self.env._now, "rupt_end", a.vector, a.vector)
 
     def _jask_end(self) -> None:
         if self._detail:
-            self.trace.emit(self.env.now, "jask_end", self.jask.vector, self.jask.vector)
+            self.trace.emit(self.env._now, "jask_end", self.jask.vector, self.jask.vector)
         self.jask = None
         self._begin(self._top())
 
@@ -406,12 +406,12 @@ class Machine:
                 return
             heappush(queue, (env._now + period, _NORMAL, next(eid), _Wake(None, fire)))
             self.request(vector)
-        ev = self.env.timeout(first - self.env.now)
+        ev = self.env.timeout(first - self.env._now)
         ev.callbacks.append(fire)
 
     def at(self, tick: int, fn, *args) -> None:
         """Call ``fn(*args)`` at ``tick`` (scenario events: crew inputs, TLOSS breakpoints)."""
-        ev = self.env.timeout(max(0, tick - self.env.now))
+        ev = self.env.timeout(max(0, tick - self.env._now))
         ev.callbacks.append(lambda _e: None if self.halted else fn(*args))
 
     # ------------------------------------------------------------------ Executive (spec 1)
@@ -442,7 +442,7 @@ class Machine:
         low9 = self.vac_low9[vac - 1] if vac else self.novac_low9
         word = (prio << self.prio_shift) | low9
         self._ids += 1
-        job = Job(self._ids, name, prio, word, vac, entry or name, self.env.now)
+        job = Job(self._ids, name, prio, word, vac, entry or name, self.env._now)
         fn = fn or self.entries[entry or name]
         job.gen = fn(self, job, *args)
         self.sets[i] = job
@@ -457,13 +457,13 @@ class Machine:
             if word > self._word_of(ref):
                 self.newjob = i
         tr = self.trace
-        tr.emit(self.env.now, "job_new", name, job.id, i, vac, prio, word)
+        tr.emit(self.env._now, "job_new", name, job.id, i, vac, prio, word)
         if self._detail:
             self._pools()
         return job
 
     def _pools(self) -> None:
-        self.trace.emit(self.env.now, "pools", "POOLS", sum(1 for s in self.sets if s is not None),
+        self.trace.emit(self.env._now, "pools", "POOLS", sum(1 for s in self.sets if s is not None),
                         sum(self.vacs), len(self.tasks))
 
     def novac(self, prio: int, name: str, *args, entry=None, fn=None):
@@ -497,7 +497,7 @@ class Machine:
             if j is not None and j.asleep and j.wake_key == key:
                 j.asleep = False
                 j.wake_key = None
-                self.trace.emit(self.env.now, "wake", j.name, j.id)
+                self.trace.emit(self.env._now, "wake", j.name, j.id)
                 if i == 0:
                     if self.newjob == -1:
                         self.newjob = 0
@@ -540,7 +540,7 @@ class Machine:
         self.cur = j
         self._begin(j)
         if self._detail:
-            self.trace.emit(self.env.now, "dispatch", j.name, j.id, out.id, how)
+            self.trace.emit(self.env._now, "dispatch", j.name, j.id, out.id, how)
 
     def _chang(self) -> None:
         """CHANG1/CHANG2: the running job meets NEWJOB > 0 at a check point and gives way."""
@@ -553,7 +553,7 @@ class Machine:
         old = a.prio
         a.prio = nn
         a.word = (nn << self.prio_shift) | (a.word & ((1 << self.prio_shift) - 1))
-        self.trace.emit(self.env.now, "prio", a.name, a.id, old, nn)
+        self.trace.emit(self.env._now, "prio", a.name, a.id, old, nn)
         k = self._ejscan(a.word)
         a.inhint = False                      # ENDPRCHG RELINT
         if k:
@@ -575,7 +575,7 @@ class Machine:
         j = self.cur
         if j.kind != "JOB":
             raise ValueError("ENDOFJOB outside a job")
-        self.trace.emit(self.env.now, "job_end", j.name, j.id)
+        self.trace.emit(self.env._now, "job_end", j.name, j.id)
         self.sets[0] = None
         self._release(j)
         k = self._ejscan(-1)
@@ -591,7 +591,7 @@ class Machine:
         j = self.cur
         j.asleep = True
         j.wake_key = key
-        self.trace.emit(self.env.now, "sleep", j.name, j.id)
+        self.trace.emit(self.env._now, "sleep", j.name, j.id)
         k = self._ejscan(-1)
         if k:
             self._chanjob(k, "JOBSLEEP", self._c["JOBSLEEP_SWITCH"])
@@ -616,7 +616,7 @@ class Machine:
             self.cur = j
             self._begin(j)
             if self._detail:
-                self.trace.emit(self.env.now, "dispatch", j.name, j.id, -1, "DIRECT")
+                self.trace.emit(self.env._now, "dispatch", j.name, j.id, -1, "DIRECT")
         else:
             self._chanjob(self.newjob, "IDLE", self._c["NUCHANG2"])
 
@@ -629,13 +629,13 @@ class Machine:
             raise ValueError(f"WAITLIST delay {delay_cs} cs exceeds 16250 cs: use LONGCALL")
         if len(self.tasks) >= self.n_tasks:
             self._bailout(self.codes["waitlist_full"])
-        due = (self.env.now // self.TPC + delay_cs) * self.TPC
+        due = (self.env._now // self.TPC + delay_cs) * self.TPC
         self._seq += 1
         self._tids += 1
         t = Task(due, self._seq, name, fn, args, gen, self._tids)
         first = self.tasks[0].due if self.tasks else None
         bisect.insort(self.tasks, t, key=Task.key)
-        self.trace.emit(self.env.now, "task_sched", name, t.id, due, delay_cs)
+        self.trace.emit(self.env._now, "task_sched", name, t.id, due, delay_cs)
         if first is None or due < first:
             self._arm_t3()
         if self._detail:
@@ -690,16 +690,16 @@ class Machine:
         c = self._c
         yield (W, c["T3RUPT"], 0)
         while True:
-            if not self.tasks or self.tasks[0].due > self.env.now:
+            if not self.tasks or self.tasks[0].due > self.env._now:
                 break
             t = self.tasks.pop(0)
             # T3RUPT2: RUPTAGN := +1 if the next task is already due now (TASKOVER then runs it in
             # this interrupt, TIME3 is loaded for the one after); otherwise TIME3 is set for it
-            ruptagn = bool(self.tasks) and self.tasks[0].due <= self.env.now
+            ruptagn = bool(self.tasks) and self.tasks[0].due <= self.env._now
             if not ruptagn:
                 self._arm_t3()
             if self._detail:
-                self.trace.emit(self.env.now, "task_run", t.name, t.id, t.due)
+                self.trace.emit(self.env._now, "task_run", t.name, t.id, t.due)
             if self.rupt is not None:
                 self.rupt.name = "TASK:" + t.name
             gen = t.gen if t.gen is not None else t.fn(self, t, *t.args)
@@ -716,7 +716,7 @@ class Machine:
             except StopIteration:
                 pass
             if self._detail:
-                self.trace.emit(self.env.now, "task_end", t.name, t.id)
+                self.trace.emit(self.env._now, "task_end", t.name, t.id)
             if self.rupt is not None:
                 self.rupt.name = "RUPT:T3"
             if ruptagn:
@@ -737,7 +737,7 @@ class Machine:
 
     def _record(self, code: int, how: str) -> None:
         self._failreg(code)
-        self.trace.emit(self.env.now, "alarm", f"{code:05o}", how, *self.failreg)
+        self.trace.emit(self.env._now, "alarm", f"{code:05o}", how, *self.failreg)
         if self.on_alarm is not None:
             self.on_alarm(code, how)
 
@@ -776,7 +776,7 @@ class Machine:
     def set_phase(self, group: int, entry: PhaseEntry | None) -> None:
         self.phases[group] = entry if entry is not None and entry.phase != 0 else None
         if self._detail:
-            self.trace.emit(self.env.now, "phase", f"G{group}", group, 0 if entry is None else entry.phase)
+            self.trace.emit(self.env._now, "phase", f"G{group}", group, 0 if entry is None else entry.phase)
 
     def fastchng(self, group: int, entry: PhaseEntry | None):
         """FASTCHNG / QUIKFAZ5: only the restart address of a group is rewritten."""
@@ -786,7 +786,7 @@ class Machine:
     def _enema(self, r: Restart) -> None:
         """ENEMA: empty the Waitlist, free every core set and VAC, NEWJOB := -0; then GOPROG3."""
         self.restarts += 1
-        now = self.env.now
+        now = self.env._now
         tr = self.trace
         for j in self.sets:
             if j is not None:
@@ -828,9 +828,9 @@ class Machine:
                 if it.what == "job":
                     self._create(it.prio, it.name, it.findvac, it.args)
                 elif it.what == "task":
-                    base = self.tbase.get(g, self.env.now)
+                    base = self.tbase.get(g, self.env._now)
                     due_cs = base // self.TPC + it.delay_cs
-                    delay = due_cs - self.env.now // self.TPC
+                    delay = due_cs - self.env._now // self.TPC
                     if delay < 1:
                         delay = 1        # RESTART_TABLES: "IN 10 MS" if already past (1 cs here)
                     self._add_task(delay, it.name, self.entries[it.name], it.args, None)
@@ -873,7 +873,7 @@ class Machine:
     def finish(self) -> dict:
         """Stop: account the processor time and emit the totals (busy + idle + stolen = elapsed)."""
         self._charge()
-        now = self.env.now
+        now = self.env._now
         p = self.tl.P(now)
         stolen = now - p
         busy = p - self.idle_ticks
