@@ -14,7 +14,7 @@ import tomllib
 from functools import lru_cache
 from importlib import resources
 
-REVISIONS = ("LM131R1", "LUMINARY131", "EARLY-AUTO-P66", "LUMINARY210")
+REVISIONS = ("LM131R1", "LUMINARY131", "EARLY-AUTO-P66", "LUMINARY210", "LUMINARY178")
 DEFAULT_REVISION = "LM131R1"
 
 

@@ -16,9 +16,22 @@ def dispex66(m, job, fp):
     if fp.flundisp:
         yield ops.END_OP
         return
+    yield from reflash(m, job, fp, "V06N60", _stopfire)
+
+
+def _stopfire(fp) -> None:
+    """STOPFIRE (LM131R1): PROCEED on the flashing V06N60 -> WCHVERT := POSMAX, end the job."""
+    fp.e.WCHVERT_POSMAX = True
+
+
+def reflash(m, job, fp, noun: str, on_proceed, cost: str | None = None):
+    """REFLASH ``noun`` (MAKEPLAY: PRIOCHNG PRIO33), wake the previous flashing display job into
+    ENDOFJOB (XCHTOEND), VACRLEAS where the revision has it, sleep holding the core set until the next
+    display replaces this one or the crew's PROCEED (then ``on_proceed(fp)``), then ENDOFJOB.
+    The sleep address is ("V06N60", job id) for every flashing display (tasks/crew.py wakes it)."""
     yield ops.prio(0o33)                       # MAKEPLAY: PRIOCHNG PRIO33
-    yield m.w("jobs", "V06N60")
-    m.trace.emit(m.env.now, "display", job.name, job.id, "V06N60")
+    yield m.w("jobs", cost or noun)
+    m.trace.emit(m.env.now, "display", job.name, job.id, noun)
     old = fp.display_job
     if old is not None:
         yield from m.jobwake(("V06N60", old))   # XCHTOEND: the old display job ends when next dispatched
@@ -27,11 +40,24 @@ def dispex66(m, job, fp):
         m.vacrleas(job)                         # VACRLEAS (173 on): the VAC goes back before sleeping
     fp.display_job = job.id
     yield ops.sleep(("V06N60", job.id))
-    # woken: either replaced by the next REFLASH (XCHTOEND -> ENDOFJOB) or a crew PROCEED (STOPFIRE)
+    # woken: either replaced by the next REFLASH (XCHTOEND -> ENDOFJOB) or a crew PROCEED
     if fp.proceed_pending and fp.display_job == job.id:
         fp.proceed_pending = False
-        fp.e.WCHVERT_POSMAX = True             # STOPFIRE (LM131R1): WCHVERT := POSMAX, end the job
+        on_proceed(fp)
         fp.display_job = None
+    yield ops.END_OP
+
+
+def regodsp(m, job, fp, noun: str, cost: str | None = None):
+    """REGODSP ``noun``: a static display (no crew response awaited); a flashing display job still
+    asleep is sent to ENDOFJOB as by REFLASH; then this job ends."""
+    yield m.w("jobs", cost or noun)
+    m.trace.emit(m.env.now, "display", job.name, job.id, noun)
+    old = fp.display_job
+    if old is not None:
+        fp.display_job = None
+        yield from m.jobwake(("V06N60", old))
+        yield ops.REL_OP
     yield ops.END_OP
 
 

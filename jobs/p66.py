@@ -28,6 +28,10 @@ def guildenstern(m, job, fp):
     """GUILDENSTERN (R13) in P66: MODREG 66 -> RESTART? (STRTP66A if RODFLAG clear) -> P66;
     otherwise the automatic entry at the end of P64 (STARTP66), as every scenario here starts."""
     e, pad = fp.e, fp.pad
+    if fp.p64 is not None and fp.p64.active:           # P64 (jobs/p64.py) until its STARTP66
+        from .p64 import p64_pass as p64_machine_pass
+        if not (yield from p64_machine_pass(m, job, fp)):
+            return
     if e.MODREG != 66:
         yield m.w("jobs", "STARTP66", interp=True)
         g.startp66(e, pad)

@@ -84,6 +84,7 @@ class FlightProgram:
         self.proceed_pending = False
         self.touchdown_seen = False
         self.first_pass_done = False
+        self.p64 = None                # jobs.p64.P64Machine when the run starts in P64 (high gate)
         from . import servicer, p66, displays, radar
         from tasks import readaccs, r10r11, rodtask, dap, periodic, crew
         for mod in (servicer, p66, displays, radar, readaccs, r10r11, rodtask, dap, periodic, crew):

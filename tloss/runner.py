@@ -155,17 +155,30 @@ class Run:
         self.pad = pad
         opts = cfg["options"]
         self.m = m = Machine(tloss_model(cfg["tloss"]), self.trace, Costs(job_scale=opts["job_cost_scale"]))
-        self.lm = lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
+        p64m = None
+        if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py)
+            from jobs.p64 import high_gate
+            lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]))
+        else:
+            lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
+        self.lm = lm
         e = Erasable()
         init_state(e, pad, lm.r, lm.v, lm.mass, 0, lm.land, lm.wm)
         initcduw(e)
         e.UNFC2 = (pad.GHZ, 0.0, 0.0)
         e.XOVINFLG = False
+        if p64m is not None:
+            e.LAND = tuple(float(x) for x in p64m.st.land)
+            e.HCALC = e.HCALC1 = math.dist(e.R, (0.0, 0.0, 0.0)) - p64m.st.land_abs
+            e.MODREG, e.WCHPHASE, e.WCHPHOLD = 64, 1, 1
+            e.XOVINFLG = True                     # P63/P64: X-axis override inhibited, window pointing on
+            e.UNFC2 = tuple(float(x) for x in p64m.st.unfc2) if any(p64m.st.unfc2) else e.UNFC2
         lm.zero_pipas()
         if not pad.HAS_P66HZ:
             lm.crew["attitude_hold"] = True       # Luminary 131: the crew flies attitude in P66
         self.e = e
         self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"])
+        fp.p64 = p64m
         m.entries["EXTRAJOB"] = _extrajob
         k = machine_constants()["interrupts"]
         m.start()
@@ -198,6 +211,11 @@ class Run:
             lm.crew["engine_arm"] = ev["value"]
         elif a == "proceed":
             m.request("KEY1")
+        elif a == "lpd_click":                    # hand-controller deflections counted by COUNT'EM (RUPT10)
+            if fp.p64 is not None:
+                from guidance.p64 import COUNTEM
+                COUNTEM(fp.p64.st, ev["value"].get("az", 0), ev["value"].get("el", 0),
+                        attitude_hold=lm.crew["attitude_hold"])
         elif a == "extra_jobs":
             _extra_jobs(m, ev["value"], ev["prio"])
 

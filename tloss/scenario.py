@@ -39,6 +39,15 @@ Format (every table optional except [scenario]):
     # action = "engine_arm" value = true | false
     # action = "proceed"          # PROCEED on the flashing V06N60
     # action = "extra_jobs" value = 8  prio = 0o10   # a burst of extra NOVAC jobs (load study)
+    # action = "lpd_click" value = { az = 1, el = -2 }  # LPD redesignation clicks (P64, COUNT'EM)
+    # action = "proceed" also answers the flashing V06N64 in P64 (P64CEED)
+
+    [p64]                         # start at high gate in P64 (jobs/p64.py); [initial] is then ignored
+    config = "B"                  # Memo 194 configuration A | B | C
+    fix = false                   # the memo's fix (|LAND| doubled first: 1/16-m grid)
+    program = "LUMINARY178"       # the P64 revision data (guidance/p64/data)
+    # high-gate state (p64_guidance.md 6.2): alt_m, range_m, hdot_mps, vdown_mps, vy_mps,
+    # frame_rot_mrad, mass_kg, tgo_guess_s, t_ref_s
 """
 from __future__ import annotations
 
@@ -50,12 +59,14 @@ from .errors import InputError
 
 BUILTIN = Path(__file__).parent / "scenarios"
 
-_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew"}
+_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64"}
 _SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "seed"}
 _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
          "manual_thrust_N"}
 _OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
-_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs"}
+_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click"}
+_P64 = {"config", "fix", "quant_mode", "program", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
+        "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
 
 
 def builtin_names() -> list[str]:
@@ -199,6 +210,10 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
         elif a == "engine_arm":
             if not isinstance(v, bool):
                 raise InputError(f"crew #{i + 1}: engine_arm value must be true or false")
+        elif a == "lpd_click":
+            if not isinstance(v, dict) or not v or set(v) - {"az", "el"} or any(
+                    isinstance(x, bool) or not isinstance(x, int) or not -20 <= x <= 20 for x in v.values()):
+                raise InputError(f"crew #{i + 1}: lpd_click value must be {{az = n, el = n}} (integers -20..20)")
         elif a == "extra_jobs":
             if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 20:
                 raise InputError(f"crew #{i + 1}: extra_jobs value must be an integer 1..20")
@@ -210,7 +225,39 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             e["value"] = v
         events.append(e)
     out["crew"] = events
+    if "p64" in raw:                      # only then: configs without P64 stay as they were
+        out["p64"] = _p64(raw["p64"])
     return out
+
+
+def _p64(t) -> dict:
+    """[p64]: start at high gate in P64 (jobs/p64.py); Memo 194 configuration and the high-gate state."""
+    _keys(t, _P64, "p64")
+    o = {"config": "B", "fix": False, "quant_mode": "m194", "program": "LUMINARY178"}
+    if "config" in t:
+        if t["config"] not in ("A", "B", "C"):
+            raise InputError(f"p64.config must be 'A', 'B' or 'C', not {t['config']!r}")
+        o["config"] = t["config"]
+    if "fix" in t:
+        if not isinstance(t["fix"], bool):
+            raise InputError("p64.fix must be true or false")
+        o["fix"] = t["fix"]
+    if "quant_mode" in t:
+        if t["quant_mode"] not in ("m194", "coordinate", "none"):
+            raise InputError(f"p64.quant_mode must be 'm194', 'coordinate' or 'none', not {t['quant_mode']!r}")
+        o["quant_mode"] = t["quant_mode"]
+    if "program" in t:
+        from guidance.p64.program import REVISIONS as P64_REVISIONS
+        if t["program"] not in P64_REVISIONS:
+            raise InputError(f"unknown p64.program {t['program']!r} (known: {', '.join(sorted(P64_REVISIONS))})")
+        o["program"] = t["program"]
+    rng = {"alt_m": (100, 20000), "range_m": (0, 1e5), "hdot_mps": (-500, 500), "vdown_mps": (-500, 2000),
+           "vy_mps": (-100, 100), "frame_rot_mrad": (-100, 100), "mass_kg": (2000, 20000),
+           "tgo_guess_s": (10, 1000), "t_ref_s": (0, 3600)}
+    for k, (lo, hi) in rng.items():
+        if k in t:
+            o[k] = _num(t[k], f"p64.{k}", lo, hi)
+    return o
 
 
 def _tloss(t, duration_s: float) -> dict:

@@ -60,7 +60,7 @@ def test_hand_decoded_apollo13_values():
 
 
 def test_revision_differences():
-    a13, l131, early, l210 = (load_pad(r) for r in REVISIONS)
+    a13, l131, early, l210 = (load_pad(r) for r in REVISIONS[:4])
     assert l210.THROTLAG == 8 and l210.LAG_TAU == pytest.approx(0.23333, abs=1e-5) and l210.DEIMUBOB
     assert not l131.HAS_P66HZ and not l131.HAS_LATENESS_TEST
     # EARLY-AUTO-P66 shares every LM131R1 value except the PCR 1013 lateness test it predates

@@ -1,0 +1,186 @@
+"""P64 on the Executive: the approach-phase guidance pass inside the SERVICER job (LUNLAND ->
+GUILDENSTERN -> GUILDRET .. DISPEXIT, Luminary178 LLGE pp.799-812), THROTTLE (the P63/P64 entry),
+FINDCDUW -2, the V06N64 display, and the automatic hand-over to P66 (STARTP66 on the first pass after
+the phase switch; p64_guidance.md 1, luminary_scheduling.md 4-5).
+
+The guidance itself is guidance.p64 (no scheduling knowledge); this module only decides when each piece
+runs and what it costs (executive/data/costs.toml [jobs] P64_*).  The P64 state lives in
+``fp.p64`` (a :class:`P64Machine`); ``fp.p64 is None`` means the run starts in P66 as before.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from guidance.findcduw import findcduw
+from guidance.throttle import throttle
+from guidance.p64 import P64CEED, p64_pass as guidance_pass
+
+from .displays import reflash, regodsp
+
+
+@dataclass
+class P64Machine:
+    """The P64 erasable (guidance.p64.P64Erasable) plus the machine-side bookkeeping."""
+    st: object
+    handed_over: bool = False          # STARTP66 done: the P66 path owns GUILDENSTERN from now on
+    passes: int = 0
+    handover_t_s: float | None = None
+    last: object = None                # the last P64PassResult
+    rows: list = field(default_factory=list)   # per-pass (t_s, tgo, cduxd_deg) for studies
+
+    @property
+    def active(self) -> bool:
+        return not self.handed_over
+
+
+def _p64ceed(fp) -> None:
+    """PROCEED on the flashing V06N64: P64CEED (REDFLAG set, increments zeroed)."""
+    P64CEED(fp.p64.st)
+
+
+def p64_pass(m, job, fp):
+    """One P64 pass on the machine.  Returns True when this pass found the phase switch done
+    (action STARTP66): the caller continues into STARTP66/P66 in the same job."""
+    e, pad, pm = fp.e, fp.pad, fp.p64
+    st = pm.st
+    # GUILDRET .. TTFINCR (incl. REDESIG/REDES1 when in P64 with REDFLAG) .. RGVGCALC .. TTF/8CL ..
+    # QUADGUID/AFCCALC .. EXTLOGIC/CGCALC .. EXNORM: the costs of the stretches, then the pass itself
+    # (its outputs become visible at the end of the interpretive stretch, as the listing stores them).
+    if st.wchphase == 2 and st.flpass0 == 0:            # GUILDRET: NEWPHASE+2 = STARTP66
+        out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
+                            np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
+        assert out.action == "STARTP66"
+        _handover(m, job, fp)
+        return True
+    yield m.w("jobs", "P64_TTFINCR", interp=True)
+    if st.redflag and st.tredes != 0:
+        yield m.w("jobs", "P64_REDESIG", interp=True)
+    yield m.w("jobs", "P64_RGVGCALC", interp=True)
+    yield m.w("jobs", "P64_TTF8CL", interp=True)
+    yield m.w("jobs", "P64_QUADGUID_AFCCALC", interp=True)
+    yield m.w("jobs", "P64_EXTLOGIC_CGCALC", interp=True)
+    yield m.w("jobs", "P64_EXNORM", interp=True)
+    out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
+                        np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
+    pm.last = out
+    pm.passes += 1
+    e.UNFC2 = tuple(float(x) for x in out.unfc2)
+    e.UNWC2 = tuple(float(x) for x in out.unwc2)
+    e.AFC = float(out.afc)
+    e.OGABIAS = float(out.ogabias)
+    e.WCHPHASE, e.WCHPHOLD = st.wchphase, st.wchphold
+    e.REDFLAG = st.redflag
+    m.trace.emit(m.env.now, "p64_pass", job.name, job.id, -float(out.ttf), bool(out.phase_switched),
+                 int(out.display.get("TREDES", 0)), out.gain)
+    # THROTTLE (P63/P64 entry): present thrust from ABDELV (pulses of 1 cm/s over the 2-s PIPA interval)
+    yield m.w("jobs", "P64_THROTTLE")
+    ameas = e.ABDELV * 0.01 / max(e.PGUIDE / 100.0, 1e-3)
+    pulses, fc = throttle(e, pad, m.time_cs(), ameas, p66=False)
+    fp.sync()
+    fp.lm.thrust_pulses(pulses)
+    m.trace.emit(m.env.now, "throttle", job.name, job.id, 100.0 * fc / fp.lm.p["F_NOM"], pulses)
+    # FINDCDUW -2: thrust and window commands to the DAP
+    lm = fp.lm
+    auto = not lm.crew["attitude_hold"]
+    yield m.w("jobs", "P64_FINDCDUW" if auto else "FINDCDUW_NOATT", interp=True)
+    fp.sync()
+    res = findcduw(e, pad, e.UNFC2, lm.cdus(), lm.cdud(), pngcs_auto=auto, engine_on=True)
+    if not res.stoprate and auto:
+        lm.dap_load(res)
+        m.trace.emit(m.env.now, "attitude", job.name, job.id)
+    pm.rows.append((m.env.now / m.TPS, -float(out.ttf), math.degrees(res.cphi[0]) if res.cphi else None))
+    for code in res.alarms:
+        yield from m.alarm(code)
+    # P64DISPS: V06N64 flashing (REFLASH) until PROCEED or TREDES = 0, then static (REGODSP)
+    if fp.flundisp:
+        from executive import ops
+        yield ops.END_OP
+        return False
+    if out.display.get("flashing"):
+        yield from reflash(m, job, fp, "V06N64", _p64ceed, cost="P64_DISPLAY")
+    else:
+        yield from regodsp(m, job, fp, "V06N64", cost="P64_DISPLAY")
+    return False
+
+
+def _handover(m, job, fp) -> None:
+    """STARTP66 from P64: carry the landing site (|LAND| is what P66 uses) and the P64 thrust command
+    into the P66 erasable; GUILDENSTERN then runs its STARTP66 branch (MODREG != 66)."""
+    e, pm = fp.e, fp.p64
+    st = pm.st
+    e.LAND = tuple(float(x) for x in st.land)
+    e.WM = tuple(float(x) for x in st.wm)
+    e.WCHPHASE = e.WCHPHOLD = 2
+    e.XOVINFLG = False
+    pm.handed_over = True
+    pm.handover_t_s = m.env.now / m.TPS
+    m.trace.emit(m.env.now, "p64_handover", job.name, job.id, pm.passes)
+
+
+# --------------------------------------------------------------------------------------------------
+# High-gate initial state (the P64 driver's scenario, p64_guidance.md 6.2 [estimate])
+# --------------------------------------------------------------------------------------------------
+
+HIGH_GATE = {"alt_m": 2200.0, "range_m": 7900.0, "hdot_mps": -45.0, "vdown_mps": 150.0, "vy_mps": 0.31,
+             "frame_rot_mrad": 4.0, "mass_kg": 8500.0, "tgo_guess_s": 150.0, "t_ref_s": 180.0}
+
+
+def high_gate(p64cfg: dict, rng, params: dict | None = None):
+    """(LM, P64Machine) at high gate: as guidance.p64.driver.run_p64 -- the site rotated back by
+    OMEGA t_ref (XP through the site at about touchdown), guidance frame erected with GAINAPPR 0 and
+    turned frame_rot about XG (M194 source 1), the LM placed in that frame, already in P64 (MODREG 64,
+    RUPT10 on, REDFLAG clear), attitude and thrust those of the first pass's commands."""
+    import copy
+    from guidance.findcduw import dcmcl, nb2cdusp
+    from guidance.plant.lm import LM
+    from guidance.p64 import P64Erasable, P64Options, apply_config, load_program as p64_program
+    from guidance.p64.fixedpoint import truncate_toward_zero
+
+    hg = dict(HIGH_GATE)
+    hg.update({k: v for k, v in p64cfg.items() if k in HIGH_GATE})
+    probe = LM({}, params)
+    wm = np.array(probe.wm)
+    st = P64Erasable(prog=p64_program(p64cfg.get("program", "LUMINARY178")),
+                     opts=P64Options(config=p64cfg.get("config", "B"), fix=p64cfg.get("fix", False),
+                                     quant_mode=p64cfg.get("quant_mode", "m194")))
+    apply_config(st)
+    st.wm = wm
+    land0 = np.array([probe.rm, 0.0, 0.0])
+    ang = -np.linalg.norm(wm) * hg["t_ref_s"]
+    k = wm / np.linalg.norm(wm)
+    land_t0 = (land0 * math.cos(ang) + np.cross(k, land0) * math.sin(ang)
+               + k * np.dot(k, land0) * (1 - math.cos(ang)))
+    st.land = np.array([truncate_toward_zero(x, 0.125) for x in land_t0])
+    st.land_true = st.land.copy()
+    st.land_abs = float(np.linalg.norm(st.land))
+    xg = st.land / st.land_abs
+    zg0 = np.array([0.0, 0.0, 1.0]) - xg[2] * xg
+    zg0 /= np.linalg.norm(zg0)
+    yg0 = np.cross(zg0, xg)
+    a = hg["frame_rot_mrad"] / 1000.0
+    zg, yg = math.cos(a) * zg0 + math.sin(a) * yg0, -math.sin(a) * zg0 + math.cos(a) * yg0
+    st.cg = np.vstack([xg, yg, zg])
+    r = st.land + st.cg.T @ np.array([hg["alt_m"], 0.0, -hg["range_m"]])
+    v = st.cg.T @ np.array([hg["hdot_mps"], hg["vy_mps"], hg["vdown_mps"]]) + np.cross(wm, r)
+    st.wchphase = st.wchphold = 1
+    st.flpass0 = 1
+    st.mode = 64
+    st.rupt10_enabled = True
+    st.ttf = -hg["tgo_guess_s"]
+    st.tpip = 0.0
+    # the first pass's commands on a scratch copy give the initial attitude and thrust
+    dry = copy.deepcopy(st)
+    dry.tpip = -200.0
+    out = guidance_pass(dry, r, v, 0.0, hg["mass_kg"], r / np.linalg.norm(r), st.cg[1])
+    x1 = out.unfc2 / np.linalg.norm(out.unfc2)
+    z1 = out.unwc2 / np.linalg.norm(out.unwc2)
+    gim = nb2cdusp(*dcmcl(tuple(x1), tuple(z1), 0.0, 0.0))
+    init = {"h_m": hg["alt_m"], "mass_kg": hg["mass_kg"], "cdu_deg": [math.degrees(g) for g in gim],
+            "thrust_N": hg["mass_kg"] * float(np.linalg.norm(out.unfc2))}
+    lm = LM(init, params, rng)
+    lm.r = tuple(float(x) for x in r)
+    lm.v = tuple(float(x) for x in v)
+    return lm, P64Machine(st=st)
