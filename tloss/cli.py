@@ -234,12 +234,46 @@ def _meta(summary: dict) -> dict:
 
 # --- tloss sweep ---------------------------------------------------------------------------------
 
+SWEEP_DEFAULTS = {"tloss": "0:60:1", "seeds": 1, "seed": 0}
+
+
+def _sweep_defaults(args) -> None:
+    """Fill the sweep parameters not given.  With --resume and an existing manifest in --out they
+    come from the manifest (so `tloss sweep --out DIR --resume` finishes DIR's sweep); otherwise
+    from SWEEP_DEFAULTS.  Parameters given explicitly are kept: if they differ from the sweep in
+    DIR, the configuration hash differs and the resume is refused."""
+    from .sweep import MANIFEST
+
+    prev = None
+    if args.resume and args.out and os.path.exists(os.path.join(args.out, MANIFEST)):
+        try:
+            with open(os.path.join(args.out, MANIFEST), encoding="utf-8") as f:
+                prev = json.load(f).get("sweep")
+        except (OSError, ValueError, AttributeError):
+            prev = None  # run_sweep reports the unreadable manifest
+    if isinstance(prev, dict):
+        if args.scenario is None:
+            args.scenario = prev.get("scenario")
+        if args.program is None:
+            args.program = prev.get("program")
+        if args.tloss is None and prev.get("tloss_grid"):
+            args.tloss = ",".join(str(x) for x in prev["tloss_grid"])
+        if args.seeds is None and isinstance(prev.get("seeds"), int):
+            args.seeds = prev["seeds"]
+        if args.seed is None and isinstance(prev.get("sweep_seed"), int):
+            args.seed = prev["sweep_seed"]
+    for k, v in SWEEP_DEFAULTS.items():
+        if getattr(args, k) is None:
+            setattr(args, k, v)
+
+
 def cmd_sweep(args) -> int:
     from . import plot, sweep
     from .grid import parse_grid
     from .progress import RichProgress
     from .regime import render
 
+    _sweep_defaults(args)
     grid = parse_grid(args.tloss)
     plot_files = []
     for p in args.plot or []:
@@ -362,8 +396,8 @@ def build_parser() -> Parser:
 
     s = sub.add_parser("sweep", help="run a TLOSS sweep and print the regime table",
                        formatter_class=Formatter,
-                       description="Run a scenario over a TLOSS grid (and seeds), in parallel, into an "
-                                   "output directory (manifest.json, journal.jsonl, results.parquet, "
+                       description="Run a scenario over a TLOSS grid (and seeds), in parallel, into an\n"
+                                   "output directory (manifest.json, journal.jsonl, results.parquet,\n"
                                    "results.csv, regime.json, regime.png/svg); print the regime table.",
                        epilog="examples:\n  tloss sweep                       (0:60:1 on the default scenario)\n"
                               "  tloss sweep --tloss 0:40:0.5 --seeds 4 --jobs 2 --out s1\n"
@@ -372,12 +406,12 @@ def build_parser() -> Parser:
                               "  tloss sweep --executor dask --scheduler tcp://host:8786\n"
                               "  tloss sweep --plot regime          (writes regime.png and regime.svg)")
     _scenario_args(s, tloss_help=None)
-    s.add_argument("--tloss", metavar="GRID", default="0:60:1",
+    s.add_argument("--tloss", metavar="GRID",
                    help="TLOSS grid in percent: start:stop:step (stop included) or a comma list "
                         "(default 0:60:1)")
-    s.add_argument("--seeds", metavar="N", type=_pos_int, default=1,
+    s.add_argument("--seeds", metavar="N", type=_pos_int,
                    help="seeds (replicates) per TLOSS level (default 1)")
-    s.add_argument("--seed", metavar="N", type=_int, default=0,
+    s.add_argument("--seed", metavar="N", type=_int,
                    help="the sweep seed from which every run's seed is derived (default 0)")
     s.add_argument("--jobs", metavar="N", type=_pos_int, help="worker processes (default: CPU count)")
     s.add_argument("--executor", choices=("serial", "process", "dask"), default="process",
@@ -387,7 +421,8 @@ def build_parser() -> Parser:
     s.add_argument("--batch", metavar="N", type=_pos_int, help="runs per task (default: automatic)")
     s.add_argument("--out", metavar="DIR", help="output directory (default tloss-sweep-<config hash>)")
     s.add_argument("--resume", action="store_true",
-                   help="finish the sweep in --out: skip runs done, refuse if the configuration changed")
+                   help="finish the sweep in --out (its parameters are the defaults): skip runs done, "
+                        "refuse if the configuration changed")
     s.add_argument("--plot", metavar="FILE", action="append",
                    help="also write the plot to FILE (.png, .svg, .pdf; no suffix: both .png and .svg)")
     s.add_argument("--json", action="store_true", help="print the regime as one JSON object instead")

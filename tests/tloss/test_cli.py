@@ -206,3 +206,18 @@ def test_timeline_input_errors(capsys, tmp_path):
     bad.write_text("tick,kind\n1,nosuchkind\n")
     rc, out, err = run_cli(capsys, "timeline", "--input", str(bad))
     assert rc == 2 and err.count("\n") == 1 and "not a trace CSV" in err
+
+
+def test_resume_takes_parameters_from_the_manifest(capsys, fake, tmp_path):
+    d = str(tmp_path / "s")
+    j = tmp_path / "s" / "journal.jsonl"
+    rc, _, err = run_cli(capsys, "sweep", "--tloss", "0:30:7.5", "--seeds", "2", "--seed", "5",
+                         "--scenario", "fake-hover", "--executor", "serial", "--out", d)
+    assert rc == 0, err
+    lines = j.read_text().splitlines(keepends=True)
+    j.write_text("".join(lines[:3]))  # as if interrupted
+    rc, out, err = run_cli(capsys, "sweep", "--out", d, "--resume", "--executor", "serial")
+    assert rc == 0, err
+    assert "7 runs done, 3 already done" in err and "fake-hover" in out
+    rc, out, err = run_cli(capsys, "sweep", "--out", d, "--resume", "--seeds", "3", "--executor", "serial")
+    assert rc == 2 and "configuration changed" in err
