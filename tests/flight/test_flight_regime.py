@@ -1,0 +1,103 @@
+"""Issue 4: the TLOSS regimes of LM131R1 (first silent omission, first 01466, lock-out) and the touchdown
+outcome in each; the ramp 0 -> 60 % (tloss-ramp) and constant-TLOSS runs of hover-lr-bypassed.
+
+Measured values (cost table executive/data/costs.toml, seed 1), hover-lr-bypassed at constant TLOSS in 2 %
+steps: no omission up to 24 %; first silent omission 26 %; first 01466 34 %; every pass omitted at 52 %
+(and 56-58 %; from 40 % on 31201/32000 restarts appear; at 60 % every 2-s cycle restarts on 32000 before
+any test).  Ramp: first omission at 28.6 %, first 01466 at 35.9 % (the ramp lags the constant levels
+because a level must last several cycles before SERVICER falls behind).
+"""
+from __future__ import annotations
+
+import pytest
+
+from flight_runs import codes, summary, traced
+
+TPS = 1_024_000
+FIRST_OMISSION, FIRST_1466, LOCKOUT = 26, 34, 52      # % TLOSS, constant levels, hover-lr-bypassed
+
+
+def _hover(p, program="LM131R1", seed=None):
+    return summary("hover-lr-bypassed", program=program, tloss=float(p), seed=seed)
+
+
+def _locked_out(s):
+    q = s["p66"]
+    return q["servicer_passes"] > 0 and q["omissions"] == q["servicer_passes"] and q["throttlings"] == 0
+
+
+def test_thresholds_bracketed_at_constant_tloss():
+    below, at = _hover(FIRST_OMISSION - 2), _hover(FIRST_OMISSION)
+    assert below["p66"]["omissions"] == 0 and below["alarms"] == []
+    assert at["p66"]["omissions"] > 0 and "01466" not in codes(at)            # silent omissions only
+    below, at = _hover(FIRST_1466 - 2), _hover(FIRST_1466)
+    assert below["p66"]["omissions"] > 0 and "01466" not in codes(below)
+    assert "01466" in codes(at)
+    below, at = _hover(LOCKOUT - 2), _hover(LOCKOUT)
+    assert not _locked_out(below) and _locked_out(at)
+    assert FIRST_OMISSION <= FIRST_1466 < LOCKOUT
+
+
+@pytest.mark.slow
+def test_regime_table_lm131r1():
+    levels = range(0, 62, 2)
+    runs = {p: _hover(p) for p in levels}
+    first_om = min(p for p in levels if runs[p]["p66"]["omissions"] > 0)
+    first_1466 = min(p for p in levels if "01466" in codes(runs[p]))
+    lock = min(p for p in levels if _locked_out(runs[p]))
+    assert (first_om, first_1466, lock) == (FIRST_OMISSION, FIRST_1466, LOCKOUT)
+    assert first_om <= first_1466 < lock
+    for p in levels:
+        s = runs[p]
+        if p < first_om:       # regime 1: every pass on time, the hover holds
+            assert s["p66"]["omissions"] == 0 and s["alarms"] == [] and s["touchdown"] is None
+        elif p < first_1466:   # regime 2: silent omissions, no alarm, no restart
+            assert s["alarms"] == [] and s["restarts"] == 0
+        if p < 40:
+            assert s["restarts"] == 0
+
+
+def test_ramp_thresholds_and_order():
+    s, rec = traced("tloss-ramp")
+    pct = lambda tick: 60.0 * tick / TPS / 150.0
+    q = s["p66"]
+    om_pct = pct(q["first_omission_s"] * TPS)
+    al_pct = pct(q["first_01466_s"] * TPS)
+    assert om_pct == pytest.approx(28.6, abs=1.5)
+    assert al_pct == pytest.approx(35.9, abs=1.5)
+    tests = [(pct(t), d[2]) for t, k, n, d in rec if k == "p66_test"]
+    thr = [pct(t) for t, k, n, d in rec if k == "throttle"]
+    # lock-out: from 52 % on at most one pass gets through, and from 57 % no throttling at all
+    late = [ok for p, ok in tests if p >= LOCKOUT]
+    assert late and sum(late) <= 1 and len(late) - sum(late) >= 3
+    assert not [p for p in thr if p > 57.0]
+    assert om_pct <= al_pct < LOCKOUT
+    assert all(ok for p, ok in tests if p < FIRST_OMISSION)
+
+
+# touchdown outcome per regime on a descending scenario (apollo13-p66, 40 m at -1.3 m/s):
+# (TLOSS, omissions, 01466 raised, restarts); every one of these lands softly.
+TOUCHDOWN = [(0, 0, False, 0), (10, 0, False, 0), (20, 4, False, 0), (25, 7, True, 0),
+             (30, 3, True, 1), (35, 3, True, 1), (40, 7, True, 0)]
+
+
+@pytest.mark.parametrize("p,omissions,alarm,restarts", TOUCHDOWN)
+def test_touchdown_in_each_regime(p, omissions, alarm, restarts):
+    s = summary("apollo13-p66", tloss=float(p))
+    assert s["p66"]["omissions"] == omissions
+    assert ("01466" in codes(s)) == alarm
+    assert s["restarts"] == restarts
+    td = s["touchdown"]
+    assert td is not None and abs(td["vz_mps"]) < 2.0 and td["vh_mps"] < 1.0
+    assert td["t_s"] == pytest.approx(27.6, abs=1.0)
+    assert s["rodcomp_max_concurrency"] <= 1
+
+
+def test_hover_touchdown_outcomes():
+    # hover: silent-omission regime keeps the LM up to 26 %, from 28 % the omissions bleed altitude and it
+    # settles softly; deep in the restart regime the landing is hard.
+    assert _hover(26)["touchdown"] is None
+    for p in (28, 30, 34, 38):
+        td = _hover(p)["touchdown"]
+        assert td is not None and abs(td["vz_mps"]) < 1.0
+    assert abs(_hover(54)["touchdown"]["vz_mps"]) > 5.0
