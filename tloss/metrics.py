@@ -18,8 +18,24 @@ def summarize(records) -> dict:
     cpu = None
     fcs = []
     first_omission = first_1466 = None
+    p64_t: list[float] = []
+    p64_piptimes: list[float] = []
+    p64_tgo: list[float] = []
+    p64_switch = None
+    p64_handover = None
+    piptime_s = None
     for tick, kind, name, data in records:
-        if kind == "p66_test":
+        if kind == "piptime":
+            piptime_s = data[0] / 100.0
+        elif kind == "p64_pass":
+            p64_t.append(tick / TPS)
+            p64_piptimes.append(piptime_s)
+            p64_tgo.append(data[1])
+            if data[2] and p64_switch is None:
+                p64_switch = {"t_s": round(tick / TPS, 6), "tgo_s": round(data[1], 6)}
+        elif kind == "p64_handover" and p64_handover is None:
+            p64_handover = tick / TPS
+        elif kind == "p66_test":
             tests += 1
             late.append(data[1] / 100.0)
         elif kind == "omission":
@@ -54,7 +70,20 @@ def summarize(records) -> dict:
                    "stolen": stolen / elapsed if elapsed else 0.0,
                    "busy_ticks": busy, "idle_ticks": idle, "stolen_ticks": stolen, "elapsed_ticks": elapsed}
     steps = [abs(b - a) for a, b in zip(fcs, fcs[1:])]
-    return {
+    p64 = None
+    if p64_t or p64_handover is not None:
+        # pass timing: when each pass's outputs were ready, measured from the PIPA read it used
+        ready = [t - pt for t, pt in zip(p64_t, p64_piptimes) if pt is not None]
+        gaps = [b - a for a, b in zip(p64_t, p64_t[1:])]
+        p64 = {"passes": len(p64_t),
+               "interval_s": {"mean": sum(gaps) / len(gaps) if gaps else None,
+                              "max": max(gaps) if gaps else None},
+               "ready_after_piptime_s": {"mean": sum(ready) / len(ready) if ready else None,
+                                         "max": max(ready) if ready else None},
+               "first_tgo_s": p64_tgo[0] if p64_tgo else None,
+               "phase_switch": p64_switch,
+               "handover_s": None if p64_handover is None else round(p64_handover, 6)}
+    out = {
         "p66": {"servicer_passes": tests, "omissions": omissions, "throttlings": throttlings,
                 "lateness_s": {"max": max(late) if late else None,
                                "mean": sum(late) / len(late) if late else None},
@@ -67,3 +96,8 @@ def summarize(records) -> dict:
         "throttle": {"max_step_pct": max(steps) if steps else 0.0,
                      "min_pct": min(fcs) if fcs else None, "max_pct": max(fcs) if fcs else None},
     }
+    if p64 is not None:
+        # only runs that start in P64 carry the key, so P66-only summaries stay byte-identical to the
+        # regression fixtures (tests/fixtures/speed); readers use summary.get("p64")
+        out["p64"] = p64
+    return out
