@@ -144,6 +144,8 @@ class Machine:
         self.TPS = c["clock"]["ticks_per_second"]
         self.env = env or simpy.Environment()
         self.tl = tloss
+        self._P = tloss.P
+        self._finish = tloss.finish
         self.trace = trace if trace is not None else Trace(detail=False)
         self._detail = self.trace.detail
         self.costs = costs or Costs()
@@ -217,7 +219,7 @@ class Machine:
     def _charge(self) -> None:
         """Account the processor time the top activity has had since its interval began."""
         a = self.rupt or self.jask or self.cur
-        p = self.tl.P(self.env._now)
+        p = self._P(self.env._now)
         dp = p - a.p0
         if dp:
             a.p0 = p
@@ -233,7 +235,7 @@ class Machine:
                     a.done += dp
 
     def _begin(self, a: Activity) -> None:
-        a.p0 = self.tl.P(self.env._now)
+        a.p0 = self._P(self.env._now)
 
     def _at_check(self, a: Activity) -> bool:
         """True if the running job stands at a NEWJOB check point of interpretive code."""
@@ -258,7 +260,7 @@ class Machine:
             return
         env = self.env
         now = env._now
-        t = self.tl.finish(now, target)
+        t = self._finish(now, target)
         self._gen += 1
         heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(self._gen, self._on_done)))
 
@@ -279,30 +281,35 @@ class Machine:
             self.pending.append(vector)
             if len(self.pending) > 1:
                 self.pending.sort(key=self._rank.__getitem__)
-        if self._can_take():
+        if self.rupt is None and (self.jask is not None or not self.cur.inhint):     # _can_take()
             self._charge()
             self._go()
 
     # ------------------------------------------------------------------ the dispatcher
     def _go(self) -> None:
         """Run the top activity until it needs processor time, then schedule the end of that work."""
+        idle = self.idle
         while True:
             try:
-                if self._can_take():
+                rupt = self.rupt
+                if self.pending and rupt is None and (self.jask is not None or not self.cur.inhint):
                     self._take_interrupt()
                     continue
-                a = self.rupt or self.jask or self.cur
-                if a.pre or a.rem > 0:
-                    if a is self.cur and a.kind == "JOB" and self.newjob > 0 and not a.pre and self._at_check(a):
-                        self._chang()
-                        continue
-                    if a is self.idle and self.newjob != -1 and not a.pre:
-                        self._leave_idle()
-                        continue
+                a = rupt or self.jask or self.cur
+                pre = a.pre
+                if pre or a.rem > 0:
+                    if a is self.cur:
+                        if a.kind == "JOB":
+                            if self.newjob > 0 and not pre and self._at_check(a):
+                                self._chang()
+                                continue
+                        elif a is idle and self.newjob != -1 and not pre:
+                            self._leave_idle()
+                            continue
                     self._schedule(a)
                     return
                 # the current operation is complete
-                if a is self.cur and a.kind == "JOB" and self.newjob > 0 and a.gran:
+                if a.gran and a is self.cur and self.newjob > 0 and a.kind == "JOB":
                     a.gran = 0
                     self._chang()
                     continue
@@ -329,7 +336,7 @@ class Machine:
             a.gran = op[2]
             a.done = 0
             a.skip = -1
-            a.p0 = self.tl.P(self.env._now)
+            a.p0 = self._P(self.env._now)
         elif code == CHK:
             if a is self.cur and self.newjob > 0:
                 self._chang()
@@ -365,7 +372,7 @@ class Machine:
         r = Activity("RUPT", "RUPT:" + v, fn(self), 1)
         r.vector = v
         r.inhint = True
-        r.p0 = self.tl.P(self.env._now)
+        r.p0 = self._P(self.env._now)
         self.rupt = r
         if self._detail:
             self.trace.emit(self.env._now, "rupt", v, v)
