@@ -344,6 +344,9 @@ def cmd_timeline(args) -> int:
         records, meta = trace.records, _meta(summary)
     t_from = None if args.t_from is None else round(args.t_from * TICKS_PER_S)
     t_to = None if args.t_to is None else round(args.t_to * TICKS_PER_S)
+    end = max((r[0] for r in records), default=0)
+    if t_from is not None and t_from >= end:
+        raise InputError(f"--from {args.t_from} s is not before the end of the trace ({end / TICKS_PER_S:g} s)")
     text = timeline.render(fmt, records, t_from, t_to, meta=meta)
     if args.output and args.output != "-":
         _write_output(args.output, text)

@@ -84,6 +84,8 @@ def test_run_trace_file(capsys, fake, tmp_path, ext):
     (["timeline", "--from", "5", "--to", "2"], "must be after"),
     (["timeline", "--from", "-1"], "negative"),
     (["timeline", "-o", "/nonexistent/dir/x.html"], "no directory"),
+    (["timeline", "--from", "100"], "not before the end"),
+    (["run", "--trace", "/nonexistent/dir/t.jsonl"], "no directory"),
 ])
 def test_bad_input_one_line_exit_2(capsys, fake, argv, msg):
     rc, out, err = run_cli(capsys, *argv)

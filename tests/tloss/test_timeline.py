@@ -240,3 +240,11 @@ def test_nan_values_do_not_break_json_outputs():
     hp = _HP()
     hp.feed(timeline.render("html", recs))
     assert hp.data_json["rows"]
+
+
+def test_text_window_shorter_than_the_strip(recs):
+    tl = model.build(recs, 2 * T, 2 * T + 30)
+    out = text.render(tl)
+    row = next(l for l in out.splitlines() if l.startswith("CPU "))
+    assert len(row.split("|")[1]) == 30  # one column per tick, no empty columns
+    assert " " not in row.split("|")[1]

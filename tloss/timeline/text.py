@@ -8,6 +8,8 @@ z sleeping).  Then the legend and the list of alarms and omissions.
 """
 from __future__ import annotations
 
+import math
+
 from .model import TICKS_PER_S, Timeline, cpu_class, first_seen_order
 
 LABEL_W = 16
@@ -72,21 +74,23 @@ def _line(label, strip):
 
 
 def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
-    n = max(10, width - LABEL_W - 4)
+    n = max(1, min(max(10, width - LABEL_W - 4), tl.t1 - tl.t0))  # never a column under one tick
     edges = _buckets(tl.t0, tl.t1, n)
     col_ticks = max(1, (tl.t1 - tl.t0) / n)
     lines = []
     if title:
         lines.append(title[:width])
     s0, s1 = tl.t0 / TICKS_PER_S, tl.t1 / TICKS_PER_S
-    lines.append(f"{s0:.3f} s to {s1:.3f} s, {col_ticks / TICKS_PER_S * 1000:.2f} ms per column"[:width])
+    span = max(s1 - s0, 1e-9)
+    dec = max(2, min(7, 1 - math.floor(math.log10(span / 4))))
+    lines.append(f"{s0:.{dec}f} s to {s1:.{dec}f} s, {col_ticks / TICKS_PER_S * 1e6:.1f} us per column"[:width])
     # time axis
     axis = [" "] * n
     labels = [" "] * n
     for frac in (0, 0.25, 0.5, 0.75):
         i = int(frac * n)
         axis[i] = "+"
-        txt = f"{s0 + frac * (s1 - s0):.2f}s"
+        txt = f"{s0 + frac * (s1 - s0):.{dec}f}s"
         for j, ch in enumerate(txt):
             if i + j < n:
                 labels[i + j] = ch
