@@ -356,6 +356,12 @@ def most_urgent(records, max_check_gap=None, tloss=None, **_) -> list[Violation]
         if holding is not None and t > holding:
             used += P(t) - P(holding)
             holding = t
+        if max_check_gap is not None and waiting_since is not None and not flagged and used > max_check_gap:
+            flagged = True
+            out.append(Violation("most_urgent", t,
+                                 f"job {jobs.running} {jobs.name.get(jobs.running)} ran {used} processor ticks "
+                                 f"(> {max_check_gap}) past a NEWJOB check while a more urgent job waited "
+                                 f"since tick {waiting_since[0]}", (waiting_since, r)))
         if k == "dispatch":
             jid = d[0]
             if jid in jobs.word:
@@ -379,12 +385,6 @@ def most_urgent(records, max_check_gap=None, tloss=None, **_) -> list[Violation]
                 waiting_since, used, flagged = r, 0, False
         elif not more_urgent_waiting():
             waiting_since, used, flagged = None, 0, False
-        if waiting_since is not None and not flagged and used > max_check_gap:
-            flagged = True
-            out.append(Violation("most_urgent", t,
-                                 f"job {jobs.running} {jobs.name.get(jobs.running)} ran {used} processor ticks "
-                                 f"(> {max_check_gap}) past a NEWJOB check while a more urgent job waited "
-                                 f"since tick {waiting_since[0]}", (waiting_since, r)))
     return out
 
 
