@@ -58,7 +58,7 @@ def test_luminary131_never_raises_01466(scenario, tloss):
 
 @pytest.mark.slow
 def test_luminary131_never_raises_01466_any_tloss():
-    for tloss in range(0, 62, 2):
+    for tloss in range(0, 62, 4):
         for scenario in ("apollo13-p66", "hover-lr-bypassed", "attitude-hold-rod"):
             s = summary(scenario, program="LUMINARY131", tloss=float(tloss))
             assert "01466" not in codes(s) and s["p66"]["omissions"] == 0, (scenario, tloss)

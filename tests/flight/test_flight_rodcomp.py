@@ -1,0 +1,59 @@
+"""Issue 4: LM131R1 never has two jobs in RODCOMP at once; EARLY-AUTO-P66 (no PRIO21/PRIO23, no 2LATE466)
+does under enough TLOSS, and its throttle commands then jump far beyond nominal P66.
+
+Measured max_step_pct (largest change of commanded thrust between consecutive throttlings, % of max):
+apollo13-p66 at TLOSS 0: LM131R1 15.5, EARLY-AUTO-P66 14.5 (the descent's own transient);
+hover-lr-bypassed at TLOSS 0-24 %: <= 1.2 for every revision; EARLY-AUTO-P66 hover at 26 %: 3 jobs in
+RODCOMP, 50.7 (thrust limit to limit) and alarm 01410; LM131R1 hover at 26 %: 1.0.
+"""
+from __future__ import annotations
+
+import pytest
+
+from flight_runs import codes, summary
+
+NOMINAL_STEP_HOVER = 1.2
+
+
+@pytest.mark.parametrize("p", [0, 20, 26, 30, 34, 40, 46, 50])
+def test_lm131r1_rodcomp_exclusive(p):
+    for scenario in ("hover-lr-bypassed", "apollo13-p66"):
+        assert summary(scenario, tloss=float(p))["rodcomp_max_concurrency"] <= 1, (scenario, p)
+
+
+@pytest.mark.slow
+def test_lm131r1_rodcomp_exclusive_all_levels_and_seeds():
+    for seed in (1, 2, 3):
+        for p in range(0, 62, 4):
+            for scenario in ("hover-lr-bypassed", "apollo13-p66", "attitude-hold-rod"):
+                s = summary(scenario, tloss=float(p), seed=seed)
+                assert s["rodcomp_max_concurrency"] <= 1, (scenario, p, seed)
+    for p in range(0, 62, 4):
+        assert summary("hover-lr-bypassed", program="LUMINARY210", tloss=float(p))["rodcomp_max_concurrency"] <= 1
+
+
+def test_nominal_throttle_steps():
+    for prog in ("LM131R1", "EARLY-AUTO-P66", "LUMINARY131", "LUMINARY210"):
+        for p in (0, 24):
+            s = summary("hover-lr-bypassed", program=prog, tloss=float(p))
+            assert s["throttle"]["max_step_pct"] <= NOMINAL_STEP_HOVER, (prog, p)
+    assert summary("apollo13-p66")["throttle"]["max_step_pct"] == pytest.approx(15.5, abs=1.0)
+
+
+def test_early_auto_p66_interleaves_in_rodcomp_and_throttle_jumps():
+    early = summary("hover-lr-bypassed", program="EARLY-AUTO-P66", tloss=26.0)
+    r1 = summary("hover-lr-bypassed", program="LM131R1", tloss=26.0)
+    assert early["rodcomp_max_concurrency"] >= 2
+    assert early["p66"]["omissions"] == 0 and "01466" not in codes(early)     # no 2LATE466 in this build
+    assert early["throttle"]["max_step_pct"] > 40.0 > 10 * NOMINAL_STEP_HOVER
+    assert r1["rodcomp_max_concurrency"] == 1 and r1["throttle"]["max_step_pct"] <= NOMINAL_STEP_HOVER
+    # and it stays so at higher TLOSS (seed-independent)
+    for seed in (1, 2):
+        s = summary("hover-lr-bypassed", program="EARLY-AUTO-P66", tloss=30.0, seed=seed)
+        assert s["rodcomp_max_concurrency"] >= 2 and s["throttle"]["max_step_pct"] > 40.0
+
+
+def test_early_auto_p66_never_omits():
+    for p in (20, 30, 40, 50):
+        s = summary("hover-lr-bypassed", program="EARLY-AUTO-P66", tloss=float(p))
+        assert s["p66"]["omissions"] == 0 and "01466" not in codes(s)
