@@ -120,6 +120,7 @@ class LM:
         self.vsel = 0
         self.touchdown = None
         self.contact = None
+        self._nbc = None                     # (gim, sm_to_nb(gim)) of the last _thrust_dir, reused by _surface_rel
         self._dir = self._thrust_dir(self.gim)
         self.alpha = self._alpha()
         self.max_step = 0.05
@@ -164,7 +165,9 @@ class LM:
         return tuple(fac * radians(c[k - 1] + f * (c[k] - c[k - 1])) for c in (t["p_degs2"], t["q_degs2"], t["r_degs2"]))
 
     def _thrust_dir(self, gim):
-        x, y, z = sm_to_nb(gim)
+        nb = sm_to_nb(gim)
+        self._nbc = (gim, nb)
+        x, y, z = nb
         oy, oz = self.off
         d = (x[0] + oy * y[0] + oz * z[0], x[1] + oy * y[1] + oz * z[1], x[2] + oy * y[2] + oz * z[2])
         n = norm(d)
@@ -359,7 +362,9 @@ class LM:
         vrel = sub(v, cross(self.wm, r))
         vz = dot(vrel, up)
         vh = norm(sub(vrel, scale(vz, up)))
-        xb = sm_to_nb(self.gim)[0]
+        c = self._nbc
+        g = self.gim
+        xb = (c[1] if c is not None and c[0] is g else sm_to_nb(g))[0]
         tilt = degrees(acos(max(-1.0, min(1.0, dot(xb, up)))))
         return rn - self.rm, vz, vh, tilt
 
@@ -368,12 +373,14 @@ class LM:
         st = sin(radians(tilt))
         ct = cos(radians(tilt))
         low = h - self.p["NB_HEIGHT"] * ct - self.p["PAD_RADIUS"] * st
-        rec = {"t_s": self.t, "vz_mps": vz, "vh_mps": vh, "tilt_deg": tilt}
-        if self.contact is None and low <= self.p["PROBE_LENGTH"]:
-            self.contact = rec
-        if low <= 0.0:
-            self.touchdown = rec
-            self.u = (0.0, 0.0, 0.0)
+        first = self.contact is None and low <= self.p["PROBE_LENGTH"]
+        if first or low <= 0.0:
+            rec = {"t_s": self.t, "vz_mps": vz, "vh_mps": vh, "tilt_deg": tilt}
+            if first:
+                self.contact = rec
+            if low <= 0.0:
+                self.touchdown = rec
+                self.u = (0.0, 0.0, 0.0)
 
     def state(self) -> dict:
         """Surface-relative state for logging: h_m (nav base), vz_mps, vh_mps, tilt_deg, thrust_N, mass_kg."""
