@@ -80,6 +80,8 @@ _K = [
     Kind("p64_pass", ("job_id", "tgo_s", "phase_switched", "tredes", "gain"), True,
          "a P64 guidance pass computed its outputs (tgo after TTF/8CL; phase_switched: EXTLOGIC switched to "
          "P66 on this, the final P64 pass; TREDES of V06N64; gain: the CGCALC gain used, None if not erected)"),
+    Kind("p64_throttle", ("job_id", "fc_pct", "pulses"), True,
+         "THROTTLE from a P64 pass (P63/P64 entry): commanded thrust in % of maximum, pulses sent"),
     Kind("p64_handover", ("job_id", "p64_passes"), True,
          "the first pass after the phase switch goes to STARTP66 (automatic entry to P66)"),
     Kind("throttle", ("job_id", "fc_pct", "pulses"), True,

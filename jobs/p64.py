@@ -81,7 +81,8 @@ def p64_pass(m, job, fp):
     pulses, fc = throttle(e, pad, m.time_cs(), ameas, p66=False)
     fp.sync()
     fp.lm.thrust_pulses(pulses)
-    m.trace.emit(m.env.now, "throttle", job.name, job.id, 100.0 * fc / fp.lm.p["F_NOM"], pulses)
+    # its own kind: "throttle" stays P66's (CNTTHROT counts, metrics p66.throttlings, rule 01466)
+    m.trace.emit(m.env.now, "p64_throttle", job.name, job.id, 100.0 * fc / fp.lm.p["F_NOM"], pulses)
     # FINDCDUW -2: thrust and window commands to the DAP
     lm = fp.lm
     auto = not lm.crew["attitude_hold"]

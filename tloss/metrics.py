@@ -23,6 +23,7 @@ def summarize(records) -> dict:
     p64_tgo: list[float] = []
     p64_switch = None
     p64_handover = None
+    p64_fc: list[float] = []
     piptime_s = None
     for tick, kind, name, data in records:
         if kind == "piptime":
@@ -33,6 +34,8 @@ def summarize(records) -> dict:
             p64_tgo.append(data[1])
             if data[2] and p64_switch is None:
                 p64_switch = {"t_s": round(tick / TPS, 6), "tgo_s": round(data[1], 6)}
+        elif kind == "p64_throttle":
+            p64_fc.append(data[1])
         elif kind == "p64_handover" and p64_handover is None:
             p64_handover = tick / TPS
         elif kind == "p66_test":
@@ -82,7 +85,9 @@ def summarize(records) -> dict:
                                          "max": max(ready) if ready else None},
                "first_tgo_s": p64_tgo[0] if p64_tgo else None,
                "phase_switch": p64_switch,
-               "handover_s": None if p64_handover is None else round(p64_handover, 6)}
+               "handover_s": None if p64_handover is None else round(p64_handover, 6),
+               "throttle": {"min_pct": min(p64_fc) if p64_fc else None, "max_pct": max(p64_fc) if p64_fc else None,
+                            "max_step_pct": max((abs(b - a) for a, b in zip(p64_fc, p64_fc[1:])), default=0.0)}}
     out = {
         "p66": {"servicer_passes": tests, "omissions": omissions, "throttlings": throttlings,
                 "lateness_s": {"max": max(late) if late else None,
