@@ -18,6 +18,10 @@ Files in the output directory (all but the journal written atomically: temp file
   from the journal at the end, sorted by TLOSS then replicate;
 - ``regime.json`` (tloss.regime), ``regime.png`` and ``regime.svg`` (tloss.plot).
 
+Process workers start with forkserver (no fork of a threaded parent): a script that calls
+``run_sweep`` with the process executor needs the usual ``if __name__ == "__main__":`` guard
+(the ``tloss`` console script and ``python -m tloss.cli`` have it).
+
 Seeds: replicate r of a sweep with sweep seed S runs with seed
 ``int.from_bytes(sha256(b"lgc-tloss/seed/S/r")[:4], "big")`` at every TLOSS level (common
 random numbers across levels, which keeps the TLOSS curves free of seed noise).
