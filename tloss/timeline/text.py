@@ -52,7 +52,7 @@ def _mark_row(ticks_marks, edges, prio):
     row = [" "] * n
     for t, ch in ticks_marks:
         i = _bucket_of(t, edges)
-        if prio.index(ch) < prio.index(row[i]) if row[i] in prio else True:
+        if prio.index(ch) < prio.index(row[i]):  # the more important mark wins the column
             row[i] = ch
     return "".join(row)
 
