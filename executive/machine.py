@@ -37,6 +37,7 @@ from .trace import Trace
 
 W, CHK, INH, REL, PRIO, END, SLEEP, DELAY, JASK = range(9)
 NEVER = 1 << 62
+_HALF_NEVER = NEVER // 2
 _NORMAL = 1                    # simpy.events.NORMAL: the priority env.timeout schedules with
 
 
@@ -223,9 +224,10 @@ class Machine:
         dp = p - a.p0
         if dp:
             a.p0 = p
-            if a.pre:
-                take = dp if dp < a.pre else a.pre
-                a.pre -= take
+            pre = a.pre
+            if pre:
+                take = dp if dp < pre else pre
+                a.pre = pre - take
                 dp -= take
             if dp:
                 if a is self.idle:
@@ -242,27 +244,28 @@ class Machine:
         return a.gran > 0 and a.done > 0 and a.done != a.skip and (a.rem == 0 or a.done % a.gran == 0)
 
     def _schedule(self, a: Activity) -> None:
-        if a.pre:
-            target = a.pre
+        pre = a.pre
+        if pre:
+            target = pre
         else:
             target = a.rem
-            if a.gran and a is self.cur and self.newjob > 0:
-                to_chk = a.gran - a.done % a.gran
+            gran = a.gran
+            if gran and a is self.cur and self.newjob > 0:
+                to_chk = gran - a.done % gran
                 if to_chk < target:
                     target = to_chk
+        env = self.env
         if self._detail:
-            label = "EXEC" if a.pre else a.name
+            label = "EXEC" if pre else a.name
             if label != self._hold_last:
                 self._hold_last = label
-                self.trace.emit(self.env._now, "hold", label, a.level, a.id)
-        if target >= NEVER // 2:
+                self.trace.emit(env._now, "hold", label, a.level, a.id)
+        if target >= _HALF_NEVER:
             self._gen += 1
             return
-        env = self.env
-        now = env._now
-        t = self._finish(now, target)
-        self._gen += 1
-        heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(self._gen, self._on_done)))
+        t = self._finish(env._now, target)
+        g = self._gen = self._gen + 1
+        heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(g, self._on_done)))
 
     def _on_done(self, ev) -> None:
         if ev._value != self._gen or self.halted:
