@@ -147,6 +147,8 @@ class Machine:
         self.tl = tloss
         self._P = tloss.P
         self._finish = tloss.finish
+        self._pt = -1                               # P(t) memo: the last tick asked and its P
+        self._pv = 0
         self.trace = trace if trace is not None else Trace(detail=False)
         self._detail = self.trace.detail
         self.costs = costs or Costs()
@@ -220,7 +222,12 @@ class Machine:
     def _charge(self) -> None:
         """Account the processor time the top activity has had since its interval began."""
         a = self.rupt or self.jask or self.cur
-        p = self._P(self.env._now)
+        now = self.env._now
+        if now == self._pt:
+            p = self._pv
+        else:
+            p = self._pv = self._P(now)
+            self._pt = now
         dp = p - a.p0
         if dp:
             a.p0 = p
@@ -237,7 +244,12 @@ class Machine:
                     a.done += dp
 
     def _begin(self, a: Activity) -> None:
-        a.p0 = self._P(self.env._now)
+        now = self.env._now
+        if now == self._pt:
+            a.p0 = self._pv
+        else:
+            a.p0 = self._pv = self._P(now)
+            self._pt = now
 
     def _at_check(self, a: Activity) -> bool:
         """True if the running job stands at a NEWJOB check point of interpretive code."""
@@ -339,7 +351,12 @@ class Machine:
             a.gran = op[2]
             a.done = 0
             a.skip = -1
-            a.p0 = self._P(self.env._now)
+            now = self.env._now
+            if now == self._pt:
+                a.p0 = self._pv
+            else:
+                a.p0 = self._pv = self._P(now)
+                self._pt = now
         elif code == CHK:
             if a is self.cur and self.newjob > 0:
                 self._chang()
