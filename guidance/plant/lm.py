@@ -315,7 +315,8 @@ class LM:
         w0 = self.w
         u = self.u
         wl = radians(p["ATT_RATE_LIMIT"])
-        w1 = tuple(min(max(w0[i] + u[i] * h, -wl), wl) for i in range(3))
+        w1 = (min(max(w0[0] + u[0] * h, -wl), wl), min(max(w0[1] + u[1] * h, -wl), wl),
+              min(max(w0[2] + u[2] * h, -wl), wl))
         wm_ = ((w0[0] + w1[0]) * 0.5, (w0[1] + w1[1]) * 0.5, (w0[2] + w1[2]) * 0.5)
         g = self.gim
         so, co, cm = sin(g[0]), cos(g[0]), cos(g[2])
@@ -329,8 +330,9 @@ class LM:
         d0 = self._dir
         d1 = self._thrust_dir(gim1)
         self._dir = d1
-        dm = add(d0, d1)
-        dm = scale(1.0 / norm(dm), dm)
+        dm = (d0[0] + d1[0], d0[1] + d1[1], d0[2] + d1[2])            # add, then scale(1 / norm)
+        kn = 1.0 / sqrt(dm[0] * dm[0] + dm[1] * dm[1] + dm[2] * dm[2])
+        dm = (kn * dm[0], kn * dm[1], kn * dm[2])
         # --- translation: constant thrust acceleration, gravity at the mid-point
         m0 = self.mass
         mdot = favg / (self._isp(favg) * p["G0"])
@@ -339,7 +341,7 @@ class LM:
         self.mass = m1
         r, v = self.r, self.v
         rmid = (r[0] + v[0] * 0.5 * h, r[1] + v[1] * 0.5 * h, r[2] + v[2] * 0.5 * h)
-        rr = dot(rmid, rmid)
+        rr = rmid[0] * rmid[0] + rmid[1] * rmid[1] + rmid[2] * rmid[2]
         k = -self.mu / (rr * sqrt(rr))
         a = (at * dm[0] + k * rmid[0], at * dm[1] + k * rmid[1], at * dm[2] + k * rmid[2])
         self.r = (r[0] + v[0] * h + 0.5 * a[0] * h * h, r[1] + v[1] * h + 0.5 * a[1] * h * h,
@@ -356,12 +358,20 @@ class LM:
         self._check_contact()
 
     def _surface_rel(self):
+        # norm, scale, sub(v, cross(wm, r)), dot, norm(sub(vrel, scale(vz, up))) written out (same operations)
         r, v = self.r, self.v
-        rn = norm(r)
-        up = scale(1.0 / rn, r)
-        vrel = sub(v, cross(self.wm, r))
-        vz = dot(vrel, up)
-        vh = norm(sub(vrel, scale(vz, up)))
+        r0, r1, r2 = r
+        rn = sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+        k = 1.0 / rn
+        u0, u1, u2 = k * r0, k * r1, k * r2
+        w0, w1, w2 = self.wm
+        e0 = v[0] - (w1 * r2 - w2 * r1)
+        e1 = v[1] - (w2 * r0 - w0 * r2)
+        e2 = v[2] - (w0 * r1 - w1 * r0)
+        vz = e0 * u0 + e1 * u1 + e2 * u2
+        up = (u0, u1, u2)
+        h0, h1, h2 = e0 - vz * u0, e1 - vz * u1, e2 - vz * u2
+        vh = sqrt(h0 * h0 + h1 * h1 + h2 * h2)
         c = self._nbc
         g = self.gim
         xb = (c[1] if c is not None and c[0] is g else sm_to_nb(g))[0]
