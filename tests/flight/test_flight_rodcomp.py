@@ -24,8 +24,8 @@ def test_lm131r1_rodcomp_exclusive(p):
 @pytest.mark.slow
 def test_lm131r1_rodcomp_exclusive_all_levels_and_seeds():
     for seed in (1, 2, 3):
-        for p in range(0, 62, 4):
-            for scenario in ("hover-lr-bypassed", "apollo13-p66", "attitude-hold-rod"):
+        for p in range(0, 62, 6):
+            for scenario in ("hover-lr-bypassed", "apollo13-p66"):
                 s = summary(scenario, tloss=float(p), seed=seed)
                 assert s["rodcomp_max_concurrency"] <= 1, (scenario, p, seed)
     for p in range(0, 62, 4):

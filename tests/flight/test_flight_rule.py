@@ -17,9 +17,17 @@ def check_rule(records):
     n = 0                 # throttle records since P66 start / the previous omission
     omissions = 0
     alarmed = 0
+    pending = 0           # alarming omissions whose ALARM 01466 has not been recorded yet
+    lost = 0              # ... and that a restart flushed before their ALARM (the job died in OMISSION)
+    n1466 = 0
     for tick, kind, name, data in records:
         if kind == "throttle":
             n += 1
+        elif kind == "alarm" and name == "01466":
+            assert pending == 1, tick             # every 01466 comes from the omission just before it
+            pending, n1466 = 0, n1466 + 1
+        elif kind == "restart":
+            lost, pending = lost + pending, 0
         elif kind == "omission":
             _, old, alarm = data
             omissions += 1
@@ -31,10 +39,11 @@ def check_rule(records):
                 assert math.copysign(1.0, old) < 0           # ones' complement -0 counts as <= 0
             # the trace's own alarm flag agrees with BZMF on the old count
             assert alarm == (old < 0 or math.copysign(1.0, old) < 0 or old == 0)
+            assert pending == 0, tick
             alarmed += alarm
+            pending = int(alarm)
             n = 0
-    n1466 = sum(1 for r in records if r[1] == "alarm" and r[2] == "01466")
-    assert n1466 == alarmed
+    assert n1466 + lost + pending == alarmed
     return omissions, alarmed
 
 
