@@ -328,22 +328,48 @@ class Machine:
                     a.gran = 0
                     self._chang()
                     continue
-                self._step(a)
+                # _step(a), with its common case (a work operation) written out
+                try:
+                    op = a.gen.send(None)
+                except StopIteration:
+                    self._gen_end(a)
+                    continue
+                if op[0] == W:
+                    a.rem = op[1]
+                    a.gran = op[2]
+                    a.done = 0
+                    a.skip = -1
+                    now = self.env._now
+                    if now == self._pt:
+                        a.p0 = self._pv
+                    else:
+                        a.p0 = self._pv = self._P(now)
+                        self._pt = now
+                    continue
+                self._op(a, op)
             except Restart as r:
                 self._enema(r)
+
+    def _gen_end(self, a: Activity) -> None:
+        """Activity ``a``'s code returned: RESUME, the end of the jask, or ENDOFJOB."""
+        if a.kind == "RUPT":
+            self._rupt_end()
+        elif a.kind == "JASK":
+            self._jask_end()
+        else:
+            self._endofjob()
 
     def _step(self, a: Activity) -> None:
         """Advance activity ``a``'s generator by one operation."""
         try:
             op = a.gen.send(None)
         except StopIteration:
-            if a.kind == "RUPT":
-                self._rupt_end()
-            elif a.kind == "JASK":
-                self._jask_end()
-            else:
-                self._endofjob()
+            self._gen_end(a)
             return
+        self._op(a, op)
+
+    def _op(self, a: Activity, op: tuple) -> None:
+        """Carry out the operation ``op`` that activity ``a``'s code just yielded."""
         code = op[0]
         a.gran = 0
         if code == W:
