@@ -37,14 +37,25 @@ from tloss import runner  # noqa: E402
 SIM_S = 120.0
 
 
-def best(fn, reps):
+CPU = {}          # label -> best process CPU time of the last best() call with that label
+
+
+def best(fn, reps, label=None):
+    """(best wall time, result) over ``reps`` calls; the best CPU time goes to CPU[label]."""
     out = None
+    cpu = None
     for _ in range(reps):
+        c = time.process_time()
         t = time.perf_counter()
         r = fn()
         dt = time.perf_counter() - t
+        dc = time.process_time() - c
         if out is None or dt < out[0]:
             out = (dt, r)
+        if cpu is None or dc < cpu:
+            cpu = dc
+    if label:
+        CPU[label] = cpu
     return out
 
 
@@ -125,19 +136,23 @@ def main(argv=None):
     R = a.reps
     res = {"python": platform.python_version(), "simpy": simpy.__version__, "cpus": os.cpu_count()}
 
-    dt, n = best(bare_processes, R)
+    dt, n = best(bare_processes, R, "proc")
     res["bare_process_event_us"] = dt / n * 1e6
-    dt, n = best(bare_callbacks, R)
+    res["bare_process_event_cpu_us"] = CPU["proc"] / n * 1e6
+    dt, n = best(bare_callbacks, R, "cb")
     res["bare_callback_event_us"] = dt / n * 1e6
+    res["bare_callback_event_cpu_us"] = CPU["cb"] / n * 1e6
 
     cfg = descent_config()
     runner.run(cfg)                                           # warm caches (tables, imports)
-    off, s = best(lambda: runner.run(cfg), R)
-    on, _ = best(lambda: runner.run(cfg, Trace(detail=True)), R)
+    off, s = best(lambda: runner.run(cfg), R, "off")
+    on, _ = best(lambda: runner.run(cfg, Trace(detail=True)), R, "on")
     events, sim_s = count_events(cfg)
     res.update(descent_sim_s=sim_s, descent_wall_off_s=off, descent_wall_on_s=on,
+               descent_cpu_off_s=CPU["off"], descent_cpu_on_s=CPU["on"],
                realtime_factor_off=sim_s / off, events=events, events_per_sim_s=events / sim_s,
-               emu_event_us=off / events * 1e6)
+               emu_event_us=off / events * 1e6, emu_event_cpu_us=CPU["off"] / events * 1e6)
+    res["emu_vs_bare_callback_cpu"] = res["emu_event_cpu_us"] / res["bare_callback_event_cpu_us"]
     res["emu_vs_bare_callback"] = res["emu_event_us"] / res["bare_callback_event_us"]
     res["emu_vs_bare_process"] = res["emu_event_us"] / res["bare_process_event_us"]
 
@@ -156,21 +171,26 @@ def main(argv=None):
         print(json.dumps(res, indent=1))
         return
     rows = [
-        ("bare SimPy: 10 processes, yield timeout", f"{res['bare_process_event_us']:.2f} us/event", ""),
-        ("bare SimPy: Timeout + callback", f"{res['bare_callback_event_us']:.2f} us/event", "1.00x (baseline)"),
+        ("bare SimPy: 10 processes, yield timeout", f"{res['bare_process_event_us']:.2f} us/event",
+         f"cpu {res['bare_process_event_cpu_us']:.2f} us"),
+        ("bare SimPy: Timeout + callback", f"{res['bare_callback_event_us']:.2f} us/event",
+         f"cpu {res['bare_callback_event_cpu_us']:.2f} us; 1.00x (baseline)"),
         ("emulator, tracing off", f"{res['emu_event_us']:.2f} us/event",
-         f"{res['emu_vs_bare_callback']:.2f}x cb, {res['emu_vs_bare_process']:.2f}x proc"),
+         f"{res['emu_vs_bare_callback']:.2f}x cb, {res['emu_vs_bare_process']:.2f}x proc; "
+         f"cpu {res['emu_event_cpu_us']:.2f} us = {res['emu_vs_bare_callback_cpu']:.2f}x cb"),
         ("events per simulated second", f"{res['events_per_sim_s']:.0f}", f"{events} in {sim_s:.1f} s"),
         (f"descent {sim_s:.0f} s @10 %, tracing off", f"{off * 1000:.1f} ms",
-         f"{res['realtime_factor_off']:.0f}x real time"),
-        (f"descent {sim_s:.0f} s @10 %, tracing on", f"{on * 1000:.1f} ms", f"{on / off:.2f}x off"),
+         f"{res['realtime_factor_off']:.0f}x real time; cpu {CPU['off'] * 1000:.1f} ms"),
+        (f"descent {sim_s:.0f} s @10 %, tracing on", f"{on * 1000:.1f} ms",
+         f"{on / off:.2f}x off; cpu {CPU['on'] * 1000:.1f} ms"),
     ]
     if "sweep_efficiency_2" in res:
         rows += [("sweep, 1 worker (12 x 35-s runs)", f"{res['sweep_runs_per_s_1']:.2f} runs/s", ""),
                  ("sweep, 2 workers", f"{res['sweep_runs_per_s_2']:.2f} runs/s",
                   f"{res['sweep_efficiency_2']:.2f} of linear")]
     w = max(len(r[0]) for r in rows)
-    print(f"python {res['python']}, simpy {res['simpy']}, {res['cpus']} cpus")
+    print(f"python {res['python']}, simpy {res['simpy']}, {res['cpus']} cpus, "
+          f"load average {os.getloadavg()[0]:.2f} (wall times are best of {R}; cpu = process CPU time)")
     for r in rows:
         print(f"{r[0]:<{w}}  {r[1]:>18}  {r[2]}")
     print("targets: " + ", ".join(f"{k} {'OK' if v else 'FAIL'}" for k, v in res["targets"].items()))
