@@ -190,7 +190,9 @@ class Machine:
         self.on_alarm = None
         # code registry: entry name -> generator function
         self.entries: dict[str, object] = {}
-        self.vectors: dict[str, object] = {}        # interrupt vector -> handler generator function
+        # interrupt vector -> handler generator function, or an int: a handler that only takes that
+        # many ticks of processor time
+        self.vectors: dict[str, object] = {}
         # bookkeeping
         self._gen = 0
         self._ids = 0
@@ -199,6 +201,12 @@ class Machine:
         self._hold_last = None
         self.halted = False
         self._last_p = 0
+        # the next tick at which a known interrupt request arrives (periodic counters, TIME3): a
+        # job's end-of-work wake-up beyond it need not be queued, since that request will reschedule
+        self._pnext: dict[str, int] = {}
+        self._t3_at = NEVER
+        self._horizon = NEVER
+        self._suppressed = False
         for t, f in self.tl.changes():
             # each TLOSS change is recorded at its own tick (records stay in tick order)
             if t <= self.env._now:
@@ -277,6 +285,11 @@ class Machine:
             return
         t = self._finish(env._now, target)
         g = self._gen = self._gen + 1
+        if t >= self._horizon and a is not self.rupt and not (a is self.cur and a.inhint):
+            # the interrupt request queued for the horizon comes first and reschedules this work
+            self._suppressed = True
+            return
+        self._suppressed = False
         heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(g, self._on_done)))
 
     def _on_done(self, ev) -> None:
@@ -299,6 +312,9 @@ class Machine:
         if self.rupt is None and (self.jask is not None or not self.cur.inhint):     # _can_take()
             self._charge()
             self._go()
+        elif self._suppressed:
+            self._charge()
+            self._schedule(self.rupt or self.jask or self.cur)
 
     # ------------------------------------------------------------------ the dispatcher
     def _go(self) -> None:
@@ -329,8 +345,12 @@ class Machine:
                     self._chang()
                     continue
                 # _step(a), with its common case (a work operation) written out
+                gen = a.gen
+                if gen is None:                 # a cost-only interrupt handler has ended
+                    self._rupt_end()
+                    continue
                 try:
-                    op = a.gen.send(None)
+                    op = gen.send(None)
                 except StopIteration:
                     self._gen_end(a)
                     continue
@@ -415,7 +435,12 @@ class Machine:
             self._bailout(self.codes["dap_overrun"])
         if fn is None:
             return
-        r = Activity("RUPT", "RUPT:" + v, fn(self), 1)
+        if fn.__class__ is int:
+            # a handler that only takes processor time (DOWNRUPT, T4RUPT): no generator needed
+            r = Activity("RUPT", "RUPT:" + v, None, 1)
+            r.rem = fn
+        else:
+            r = Activity("RUPT", "RUPT:" + v, fn(self), 1)
         r.vector = v
         r.inhint = True
         r.p0 = self._P(self.env._now)
@@ -454,13 +479,26 @@ class Machine:
         queue = env._queue
         eid = env._eid
 
+        pnext = self._pnext
+
         def fire(ev, vector=vector, period=period):
             if self.halted:
                 return
-            heappush(queue, (env._now + period, _NORMAL, next(eid), _Wake(None, fire)))
+            t = pnext[vector] = env._now + period
+            self._set_horizon()
+            heappush(queue, (t, _NORMAL, next(eid), _Wake(None, fire)))
             self.request(vector)
         ev = self.env.timeout(first - self.env._now)
         ev.callbacks.append(fire)
+        pnext[vector] = first
+        self._set_horizon()
+
+    def _set_horizon(self) -> None:
+        h = self._t3_at
+        for t in self._pnext.values():
+            if t < h:
+                h = t
+        self._horizon = h
 
     def at(self, tick: int, fn, *args) -> None:
         """Call ``fn(*args)`` at ``tick`` (scenario events: crew inputs, TLOSS breakpoints)."""
@@ -699,13 +737,22 @@ class Machine:
         """TIME3 is set to overflow when the first task is due."""
         self._t3_gen += 1
         if not self.tasks:
+            self._t3_at = NEVER
+            self._set_horizon()
             return
         g = self._t3_gen
         env = self.env
         now = env._now
-        heappush(env._queue, (now + max(0, self.tasks[0].due - now), _NORMAL, next(env._eid),
-                              _Wake(None, lambda _e: self.request("T3") if g == self._t3_gen
-                                    and not self.halted else None)))
+        t = self._t3_at = now + max(0, self.tasks[0].due - now)
+        self._set_horizon()
+        heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(g, self._t3_fire)))
+
+    def _t3_fire(self, ev) -> None:
+        if ev._value != self._t3_gen or self.halted:
+            return
+        self._t3_at = NEVER
+        self._set_horizon()
+        self.request("T3")
 
     def waitlist(self, delay_cs: int, name: str, *args, fn=None, cost="WAITLIST"):
         """WAITLIST (WAITLIST.agc): schedule task ``name`` ``delay_cs`` from now; returns INHINTed."""

@@ -1,16 +1,9 @@
-"""T4RUPT (every 120 ms, T4RUPT_PROGRAM) and DOWNRUPT (every 20 ms, DOWN-TELEMETRY_PROGRAM): their
-processor time from the cost table; they start no jobs in this model."""
+"""T4RUPT (every 120 ms, T4RUPT_PROGRAM) and DOWNRUPT (every 20 ms, DOWN-TELEMETRY_PROGRAM): they start
+no jobs in this model and only take their processor time from the cost table, so they are registered as
+cost-only handlers (an int of ticks: the machine runs them without a generator)."""
 from __future__ import annotations
 
 
-def t4rupt(m):
-    yield m.w("interrupts", "T4RUPT")
-
-
-def downrupt(m):
-    yield m.w("interrupts", "DOWNRUPT")
-
-
 def register(m, fp) -> None:
-    m.vectors["T4"] = t4rupt
-    m.vectors["DOWN"] = downrupt
+    m.vectors["T4"] = m.costs.ticks("interrupts", "T4RUPT")
+    m.vectors["DOWN"] = m.costs.ticks("interrupts", "DOWNRUPT")
