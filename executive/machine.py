@@ -344,7 +344,7 @@ class Machine:
                     a.gran = 0
                     self._chang()
                     continue
-                # _step(a), with its common case (a work operation) written out
+                # advance the activity's code by one operation; work is the common case
                 gen = a.gen
                 if gen is None:                 # a cost-only interrupt handler has ended
                     self._rupt_end()
@@ -379,31 +379,11 @@ class Machine:
         else:
             self._endofjob()
 
-    def _step(self, a: Activity) -> None:
-        """Advance activity ``a``'s generator by one operation."""
-        try:
-            op = a.gen.send(None)
-        except StopIteration:
-            self._gen_end(a)
-            return
-        self._op(a, op)
-
     def _op(self, a: Activity, op: tuple) -> None:
-        """Carry out the operation ``op`` that activity ``a``'s code just yielded."""
+        """Carry out an operation other than work (``_go`` handles work itself) that ``a`` yielded."""
         code = op[0]
         a.gran = 0
-        if code == W:
-            a.rem = op[1]
-            a.gran = op[2]
-            a.done = 0
-            a.skip = -1
-            now = self.env._now
-            if now == self._pt:
-                a.p0 = self._pv
-            else:
-                a.p0 = self._pv = self._P(now)
-                self._pt = now
-        elif code == CHK:
+        if code == CHK:
             if a is self.cur and self.newjob > 0:
                 self._chang()
         elif code == INH:
