@@ -82,6 +82,8 @@ _K = [
          "P66 on this, the final P64 pass; TREDES of V06N64; gain: the CGCALC gain used, None if not erected)"),
     Kind("p64_throttle", ("job_id", "fc_pct", "pulses"), True,
          "THROTTLE from a P64 pass (P63/P64 entry): commanded thrust in % of maximum, pulses sent"),
+    Kind("p64_yaw", ("job_id", "cduxd_deg", "cphi_deg", "psi_mrad", "dpsi_mrad"), True,
+         "P64 FINDCDUW: DAP CDUXD after the load, commanded OGA (CPHI, deg), guidance-frame azimuth atan2(ZG_y, ZG_z) (mrad) and its increment since the previous pass (None on the first)"),
     Kind("p64_handover", ("job_id", "p64_passes"), True,
          "the first pass after the phase switch goes to STARTP66 (automatic entry to P66)"),
     Kind("throttle", ("job_id", "fc_pct", "pulses"), True,

@@ -30,6 +30,7 @@ class P64Machine:
     handover_t_s: float | None = None
     last: object = None                # the last P64PassResult
     rows: list = field(default_factory=list)   # per-pass (t_s, tgo, cduxd_deg) for studies
+    psi_prev: float | None = None      # guidance-frame azimuth of the previous pass (rad), for p64_yaw
 
     @property
     def active(self) -> bool:
@@ -93,6 +94,15 @@ def p64_pass(m, job, fp):
         lm.dap_load(res)
         m.trace.emit(m.env.now, "attitude", job.name, job.id)
     pm.rows.append((m.env.now / m.TPS, -float(out.ttf), math.degrees(res.cphi[0]) if res.cphi else None))
+    # Memo 194 yaw: the DAP's CDUXD now (after the load: the ramp starts from it) and this pass's
+    # commanded OGA (CPHI, reached 2 s later unless limited); the guidance-frame azimuth
+    # atan2(ZG_y, ZG_z) in SM (+ right) and its increment since the previous P64 pass
+    zg = st.cg[2]
+    psi = math.atan2(float(zg[1]), float(zg[2]))
+    dpsi = None if pm.psi_prev is None else 1000.0 * (psi - pm.psi_prev)
+    pm.psi_prev = psi
+    m.trace.emit(m.env.now, "p64_yaw", job.name, job.id, math.degrees(lm.cdud()[0]),
+                 math.degrees(res.cphi[0]) if res.cphi else None, 1000.0 * psi, dpsi)
     for code in res.alarms:
         yield from m.alarm(code)
     # P64DISPS: V06N64 flashing (REFLASH) until PROCEED or TREDES = 0, then static (REGODSP)
