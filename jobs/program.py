@@ -105,10 +105,10 @@ class FlightProgram:
 
     def _goprog3(self, m) -> None:
         """GOPROG3's program part: DIDFLAG and RODFLAG cleared; STARTSB1: T5ADR := DAPIDLER; every job
-        (the sleeping display job too) and every task is gone (M16)."""
+        (the sleeping display job too) and every task is gone (M16).  PIPCTR is erasable and survives:
+        a rebuilt group 2 continues the R10,R11 chain where it was (M15)."""
         self.e.RODFLAG = False
         self.display_job = None
-        self.pipctr = -1
         self.t5adr = "DAPIDLER"
         self.sync()
         self.lm.dap_idle(True)
