@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 TPS = 1_024_000
+YAW_LAST_N = 5            # p64.yaw: the last 5 P64 passes (10 s, tgo ~20 s to the phase switch, M194 Fig. 5)
 
 
 def summarize(records) -> dict:
@@ -24,6 +25,7 @@ def summarize(records) -> dict:
     p64_switch = None
     p64_handover = None
     p64_fc: list[float] = []
+    p64_yaw: list[tuple] = []
     piptime_s = None
     for tick, kind, name, data in records:
         if kind == "piptime":
@@ -36,6 +38,8 @@ def summarize(records) -> dict:
                 p64_switch = {"t_s": round(tick / TPS, 6), "tgo_s": round(data[1], 6)}
         elif kind == "p64_throttle":
             p64_fc.append(data[1])
+        elif kind == "p64_yaw":
+            p64_yaw.append(data)
         elif kind == "p64_handover" and p64_handover is None:
             p64_handover = tick / TPS
         elif kind == "p66_test":
@@ -87,7 +91,8 @@ def summarize(records) -> dict:
                "phase_switch": p64_switch,
                "handover_s": None if p64_handover is None else round(p64_handover, 6),
                "throttle": {"min_pct": min(p64_fc) if p64_fc else None, "max_pct": max(p64_fc) if p64_fc else None,
-                            "max_step_pct": max((abs(b - a) for a, b in zip(p64_fc, p64_fc[1:])), default=0.0)}}
+                            "max_step_pct": max((abs(b - a) for a, b in zip(p64_fc, p64_fc[1:])), default=0.0)},
+               "yaw": _p64_yaw(p64_yaw)}
     out = {
         "p66": {"servicer_passes": tests, "omissions": omissions, "throttlings": throttlings,
                 "lateness_s": {"max": max(late) if late else None,
@@ -106,3 +111,21 @@ def summarize(records) -> dict:
         # regression fixtures (tests/fixtures/speed); readers use summary.get("p64")
         out["p64"] = p64
     return out
+
+
+def _p64_yaw(recs) -> dict | None:
+    """Memo 194 yaw at P64 terminus from the p64_yaw records (one per P64 pass, the last is the final
+    pass, the one that switched phase): commanded OGA (CPHI) of the final pass and of the one before,
+    the DAP's CDUXD at the final pass, the largest |CPHI change| between successive passes and the
+    largest |guidance-frame rotation increment| over the last YAW_LAST_N passes, and the final one."""
+    if not recs:
+        return None
+    cphi = [d[2] for d in recs]
+    dpsi = [d[4] for d in recs]
+    last = cphi[-YAW_LAST_N:]
+    steps = [abs(b - a) for a, b in zip(last, last[1:]) if a is not None and b is not None]
+    dl = [abs(x) for x in dpsi[-YAW_LAST_N:] if x is not None]
+    return {"final_deg": cphi[-1], "before_final_deg": cphi[-2] if len(cphi) > 1 else None,
+            "cduxd_final_deg": recs[-1][1], "last_n": YAW_LAST_N,
+            "max_change_last_n_deg": max(steps) if steps else None,
+            "final_dpsi_mrad": dpsi[-1], "max_abs_dpsi_last_n_mrad": max(dl) if dl else None}
