@@ -5,7 +5,8 @@ API (stable; the sweep, timeline and check commands build on it):
 - ``build_config(scenario=None, program=None, tloss=None, seed=None, **overrides) -> dict``:
   a validated, JSON-serialisable run configuration (raises ``tloss.errors.InputError``).
   ``tloss`` is a constant percentage that replaces the scenario's TLOSS model; overrides may set
-  ``duration_s``, ``job_cost_scale``, ``lrbypass``, ``tloss_model`` (a [tloss] table) or ``padload``.
+  ``duration_s``, ``job_cost_scale``, ``lrbypass``, ``tloss_model`` (a [tloss] table), ``padload``
+  or ``p64`` (a dict of [p64] keys, e.g. ``{"config": "A"}``: updates or adds the scenario's [p64]).
 - ``run(config, trace=None) -> dict``: runs one descent and returns the summary dict
   (fields: program, scenario, tloss_percent, seed, sim_end_s, p66{servicer_passes, omissions,
   throttlings, lateness_s{max, mean}}, alarms[{code, t_s}], restarts, rodcomp_max_concurrency,
@@ -92,6 +93,8 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides
             raw["tloss"] = v
         elif k == "padload":
             raw.setdefault("padload", {}).update(v)
+        elif k == "p64":                          # [p64] keys (config, fix, ...), validated as the table
+            raw.setdefault("p64", {}).update(v)
         else:
             raise InputError(f"unknown override {k!r}")
     prog = sc.get("program", "LM131R1")
