@@ -48,6 +48,8 @@ PRIO_SHIFT = 9
 LOW9 = (1 << PRIO_SHIFT) - 1
 DEFAULT_POOLS = (8, 5, 9)                 # core sets, VACs, waitlist tasks (machine.toml [pools])
 READACCS_PERIOD = 2_048_000               # 2 s = 200 cs of 10,240 ticks
+TPC = 10_240                              # ticks per centisecond (one TIME3 count)
+NOVAC_LOW9 = 0o120                        # machine.toml [priority] novac_low9 (VACRLEAS makes a job NOVAC)
 DETAIL_KINDS = frozenset({"hold", "dispatch", "rupt", "rupt_end", "jask_end", "pools", "task_run"})
 
 
@@ -116,6 +118,11 @@ class _Jobs:
                 self.running = -1
         elif k == "dispatch":
             self.running = d[0]
+        elif k == "vacrleas":
+            jid = d[0]
+            if jid in self.word:
+                self.vac[jid] = 0
+                self.word[jid] = (self.word[jid] & ~LOW9) | NOVAC_LOW9
         elif k == "restart":
             self.word.clear()
             self.vac.clear()
@@ -416,6 +423,10 @@ def pool_limits(records, pools=DEFAULT_POOLS, **_) -> list[Violation]:
             if d[0] in vac_of:
                 sets -= 1
                 vacs -= 1 if vac_of.pop(d[0]) else 0
+        elif k == "vacrleas":
+            if vac_of.get(d[0]):
+                vac_of[d[0]] = 0
+                vacs -= 1
         elif k == "task_sched":
             tasks.add(d[0])
         elif k in ("task_run", "task_flush"):
@@ -439,21 +450,50 @@ def pool_limits(records, pools=DEFAULT_POOLS, **_) -> list[Violation]:
 
 
 def readaccs_period(records, period=READACCS_PERIOD, names=("READACCS", "REREADAC"), **_) -> list[Violation]:
-    """READACCS runs exactly every 2 s: successive READACCS ``task_run`` records are due ``period``
-    ticks apart.  A restart starts a new chain (the REREADAC re-creation, due after TBASE5 or in 10 ms),
+    """READACCS runs exactly every 2 s of TIME3: each run re-schedules itself with VARDELAY 2SECS, and
+    the next run is due exactly 200 cs after the TIME3 count at that VARDELAY, and runs as due.
+
+    The WAITLIST delay counts from the current TIME3 value (centiseconds, WAITLIST.agc), so a READACCS
+    whose VARDELAY comes more than a whole centisecond after its due time moves its successor by those
+    whole centiseconds: successive runs are due ``period`` + that lateness apart, never less, never
+    otherwise.  A restart starts a new chain (the REREADAC re-creation, due after TBASE5 or in 10 ms),
     so the first run after a restart is not compared with the last one before it.  Needs detail tracing.
     """
     out = []
-    prev = None
+    prev = None          # the previous run of the chain (task_run record)
+    sched = {}           # task_id -> its task_sched record
+    cont = None          # the task_sched made during the previous run (its VARDELAY continuation)
+    running = None       # task_id of the chain's task now running
     for r in records:
-        if r[1] == "restart":
-            prev = None
-        elif r[1] == "task_run" and r[2] in names:
-            if prev is not None and r[3][1] - prev[3][1] != period:
-                out.append(Violation("readaccs_period", r[0],
-                                     f"{r[2]} due {r[3][1] - prev[3][1]} ticks after the previous one (not {period})",
-                                     (prev, r)))
-            prev = r
+        k = r[1]
+        if k == "restart":
+            prev = cont = running = None
+            sched.clear()
+        elif k == "task_sched" and r[2] in names:
+            sched[r[3][0]] = r
+            if running is not None:
+                cont = r
+        elif k == "task_end" and r[2] in names:
+            running = None
+        elif k == "task_run" and r[2] in names:
+            tid, due = r[3][0], r[3][1]
+            s = sched.pop(tid, None)
+            bad = None
+            if s is not None and s[3][1] != due:
+                bad = f"{r[2]} runs as due at tick {due} but was scheduled due at tick {s[3][1]}"
+            elif prev is not None:
+                if cont is None or s is None or cont[3][0] != tid:
+                    bad = f"{r[2]} (task {tid}) is not the continuation of the previous READACCS"
+                elif s[3][2] * TPC != period:
+                    bad = f"{r[2]} re-scheduled with a {s[3][2]}-cs delay (not {period // TPC} cs)"
+                else:
+                    want = (s[0] // TPC) * TPC + period
+                    if due != want:
+                        bad = (f"{r[2]} due {due - prev[3][1]} ticks after the previous one (not {period} "
+                               f"+ {want - period - prev[3][1]} of whole-centisecond lateness)")
+            if bad is not None:
+                out.append(Violation("readaccs_period", r[0], bad, tuple(x for x in (prev, cont, r) if x)))
+            prev, cont, running = r, None, tid
     return out
 
 

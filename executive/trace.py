@@ -58,6 +58,8 @@ _K = [
     Kind("wake", ("job_id",), True, "JOBWAKE: the sleeping job becomes active again"),
     Kind("job_end", ("job_id",), True, "ENDOFJOB: the job's core set and VAC are freed"),
     Kind("flush", ("job_id",), True, "a restart (ENEMA) discarded the job"),
+    Kind("vacrleas", ("job_id",), True,
+         "VACRLEAS (Luminary 173 on): the job gave its VAC back and is a NOVAC job from now on"),
     Kind("pools", ("coresets", "vacs", "tasks"), False, "pool occupancy after a change"),
     Kind("idle", ("ticks",), False, "DUMMYJOB ran for `ticks` of processor time (emitted when it ends)"),
     # --- waitlist --------------------------------------------------------------------------------

@@ -231,10 +231,38 @@ def test_readaccs_period_catches_a_late_readaccs(recs):
     r = bad[runs[2]]
     bad[runs[2]] = (r[0], r[1], r[2], (r[3][0], r[3][1] + CS))
     vs = inv.readaccs_period(bad)
-    assert len(vs) == 2 and vs[0].tick == r[0]
+    assert len(vs) == 1 and vs[0].tick == r[0]
     # a restart starts a new chain: the interval across it is not checked
     bad.insert(runs[2], (r[0] - 1, "restart", "31202", ((5,),)))
     assert len(inv.readaccs_period(bad)) == 0 or all(v.tick > r[0] for v in inv.readaccs_period(bad))
+
+
+def test_readaccs_period_catches_a_wrong_delay(recs):
+    """A 201-cs re-scheduling, consistent in its task_sched and task_run, is still caught."""
+    bad = list(recs)
+    runs = [i for i, r in enumerate(bad) if r[1] == "task_run" and r[2] == "READACCS"]
+    r = bad[runs[2]]
+    si = max(i for i in range(runs[2]) if bad[i][1] == "task_sched" and bad[i][3][0] == r[3][0])
+    s = bad[si]
+    bad[si] = (s[0], s[1], s[2], (s[3][0], s[3][1] + CS, 201))
+    bad[runs[2]] = (r[0], r[1], r[2], (r[3][0], r[3][1] + CS))
+    vs = inv.readaccs_period(bad)
+    assert len(vs) == 1 and vs[0].tick == r[0] and "201-cs" in vs[0].message
+
+
+def test_readaccs_period_follows_time3_when_readaccs_ends_late():
+    """WAITLIST counts the delay from the current TIME3 centisecond: at TLOSS 40 % READACCS ends more
+    than 1 cs after its due time, its successor moves by that whole centisecond, and that is right."""
+    from tloss import runner
+    from executive.trace import Trace
+
+    cfg = runner.build_config(tloss=40, duration_s=12.0)
+    tr = Trace(detail=True)
+    runner.run(cfg, tr)
+    dues = [r[3][1] for r in tr.records if r[1] == "task_run" and r[2] == "READACCS"]
+    gaps = {b - a for a, b in zip(dues, dues[1:])}
+    assert any(g > inv.READACCS_PERIOD for g in gaps) and min(gaps) >= inv.READACCS_PERIOD
+    assert inv.readaccs_period(tr.records) == []
 
 
 def test_rodcomp_exclusive_catches_two_jobs_inside():
