@@ -51,7 +51,8 @@ def summarize(records) -> dict:
                 first_omission = tick / TPS
         elif kind == "throttle":
             throttlings += 1
-            fcs.append(data[1])
+            if touchdown is None:          # in flight: on the surface P66 keeps commanding (engine not stopped)
+                fcs.append(data[1])
         elif kind == "alarm":
             alarms.append({"code": name, "t_s": round(tick / TPS, 6)})
             if name == "01466" and first_1466 is None:

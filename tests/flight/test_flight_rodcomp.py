@@ -37,7 +37,8 @@ def test_nominal_throttle_steps():
         for p in (0, 24):
             s = summary("hover-lr-bypassed", program=prog, tloss=float(p))
             assert s["throttle"]["max_step_pct"] <= NOMINAL_STEP_HOVER, (prog, p)
-    assert summary("apollo13-p66")["throttle"]["max_step_pct"] == pytest.approx(15.5, abs=1.0)
+    # in flight (throttlings before touchdown): the descent at -1.3 m/s needs well under 1 % steps
+    assert summary("apollo13-p66")["throttle"]["max_step_pct"] == pytest.approx(0.6, abs=0.3)
 
 
 def test_early_auto_p66_interleaves_in_rodcomp_and_throttle_jumps():
