@@ -71,7 +71,11 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides
     """Resolve a scenario (built-in name or TOML path) and the command-line overrides into a config."""
     name, raw = resolve(scenario)
     raw = copy.deepcopy(raw)
-    sc = raw.setdefault("scenario", {}) if isinstance(raw.get("scenario", {}), dict) else raw["scenario"]
+    if not isinstance(raw, dict) or "scenario" not in raw:
+        raise InputError(f"{name}: missing [scenario] table")
+    if not isinstance(raw["scenario"], dict):
+        raise InputError(f"{name}: [scenario] must be a table, not {type(raw['scenario']).__name__}")
+    sc = raw["scenario"]
     if program is not None:
         if program not in program_names():
             raise InputError(f"unknown program {program!r} (known: {', '.join(program_names())})")
