@@ -12,7 +12,9 @@ API (stable; the sweep, timeline and check commands build on it):
   throttlings, lateness_s{max, mean}}, alarms[{code, t_s}], restarts, rodcomp_max_concurrency,
   touchdown (None or {t_s, vz_mps, vh_mps, tilt_deg}), cpu{busy, idle, stolen},
   throttle{max_step_pct}).  Pass an ``executive.trace.Trace(detail=True)`` to keep the full
-  event trace.
+  event trace, or ``Trace(detail=True, keep=False, sink=executive.tracefile.TraceSink(path))`` to
+  stream it to disk in bounded memory (the summary then comes from the summary-kind records alone,
+  which the run keeps aside).
 - ``scenarios() -> list[(name, one_line)]``, ``programs() -> list[(name, one_line)]``.
 """
 from __future__ import annotations
@@ -24,7 +26,7 @@ from decimal import Decimal
 
 from executive.data_tables import Costs, machine_constants
 from executive.machine import Machine
-from executive.trace import Trace
+from executive.trace import SUMMARY_KINDS, Trace
 from executive import ops
 from guidance.erasable import Erasable
 from guidance.findcduw import initcduw
@@ -154,6 +156,18 @@ class Run:
     def __init__(self, cfg: dict, trace: Trace | None = None):
         self.cfg = cfg
         self.trace = trace if trace is not None else Trace(detail=False)
+        self._summary_records = None
+        if not self.trace._keep:              # streamed trace (keep=False): keep the summary kinds only
+            self._summary_records = kept = []
+            inner = self.trace._sink
+
+            def sink(rec, _keep=kept.append, _kinds=SUMMARY_KINDS, _inner=inner):
+                if rec[1] in _kinds:
+                    _keep(rec)
+                if _inner is not None:
+                    _inner(rec)
+            self._user_sink = inner
+            self.trace._sink = sink
         prog = load_program(cfg["program"])
         pad = load_pad(prog["meta"]["padload"])
         if cfg["padload"]:
@@ -240,7 +254,11 @@ class Run:
                 stop = min(end, m.env.now + after)
         fp.sync()
         m.finish()
-        s = summarize(self.trace.records)
+        if self._summary_records is not None:
+            self.trace._sink = self._user_sink
+            s = summarize(self._summary_records)
+        else:
+            s = summarize(self.trace.records)
         out = {"program": cfg["program"], "scenario": cfg["scenario"],
                "tloss_percent": tloss_percent_label(cfg["tloss"]), "tloss_model": cfg["tloss"],
                "seed": cfg["seed"], "sim_end_s": m.env.now / TPS}
