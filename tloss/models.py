@@ -212,8 +212,19 @@ class Profile:
         ta, tb, fa, fb, _ = self._segs[i]
         return fa + (fb - fa) * Fraction(t - ta, tb - ta)
 
-    def changes(self):
-        return list(self.points)
+    def changes(self, sample: int = 2 * TICKS_PER_SECOND):
+        """(tick, fraction) for the trace: every point, and along a sloped segment a sample every
+        ``sample`` ticks (2 s by default) so that a timeline can draw a ramp."""
+        out = []
+        for (ta, fa), (tb, fb) in zip(self.points, self.points[1:]):
+            out.append((ta, fa))
+            if fb != fa and tb > ta:
+                t = ta + sample
+                while t < tb:
+                    out.append((t, fa + (fb - fa) * Fraction(t - ta, tb - ta)))
+                    t += sample
+        out.append(self.points[-1])
+        return out
 
     def describe(self) -> str:
         return "profile " + ", ".join(f"{t / TICKS_PER_SECOND:g}s:{float(f) * 100:.4g}%" for t, f in self.points)
