@@ -17,8 +17,11 @@ import numpy as np
 from guidance.findcduw import findcduw
 from guidance.throttle import throttle
 from guidance.p64 import P64CEED, p64_pass as guidance_pass
+from guidance.p64.core import RootFailure
 
 from .displays import reflash, regodsp
+
+ALARM_01406 = 0o1406       # ROOTPSRS bad return in TTF/8CL (WHATALM, P63/P64)
 
 
 @dataclass
@@ -64,8 +67,27 @@ def p64_pass(m, job, fp):
     yield m.w("jobs", "P64_QUADGUID_AFCCALC", interp=True)
     yield m.w("jobs", "P64_EXTLOGIC_CGCALC", interp=True)
     yield m.w("jobs", "P64_EXNORM", interp=True)
-    out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
-                        np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
+    try:
+        out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
+                            np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
+    except RootFailure:
+        # TTF/8CL: ROOTPSRS gave up (8 iterations) -> WHATALM in P63/P64: alarm 01406 and RATESTOP
+        # (p64_guidance.md 2.1).  [inference] the pass then ends without new commands (UNFC2, the
+        # throttle and the window command keep the last pass's values; TTF keeps the last good value)
+        fp.sync()
+        fp.lm.dap_stoprate()
+        yield from m.alarm(ALARM_01406)
+        from executive import ops
+        yield ops.END_OP
+        return False
+    if out.action == "STARTP66":
+        # the pass is computed at the end of its stretches, so under TLOSS (SERVICER jobs overlapping,
+        # GUIDRESTART after a restart) another job's pass may have switched phase meanwhile: this one
+        # then finds GUILDRET's NEWPHASE+2 and goes to STARTP66 (the hand-over once, by whichever
+        # job gets there first; a later one just continues into GUILDENSTERN's P66 path)
+        if not pm.handed_over:
+            _handover(m, job, fp)
+        return True
     pm.last = out
     pm.passes += 1
     e.UNFC2 = tuple(float(x) for x in out.unfc2)
