@@ -192,7 +192,7 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             raise InputError(f"crew events are not in time order (#{i + 1} at {t:g} s)")
         last = t
         a = ev["action"]
-        if a not in _ACTIONS:
+        if not isinstance(a, str) or a not in _ACTIONS:
             raise InputError(f"unknown crew action {a!r} (known: {', '.join(sorted(_ACTIONS))})")
         e = {"t_s": t, "action": a}
         v = ev.get("value")
@@ -248,7 +248,7 @@ def _p64(t) -> dict:
         o["quant_mode"] = t["quant_mode"]
     if "program" in t:
         from guidance.p64.program import REVISIONS as P64_REVISIONS
-        if t["program"] not in P64_REVISIONS:
+        if not isinstance(t["program"], str) or t["program"] not in P64_REVISIONS:
             raise InputError(f"unknown p64.program {t['program']!r} (known: {', '.join(sorted(P64_REVISIONS))})")
         o["program"] = t["program"]
     rng = {"alt_m": (100, 20000), "range_m": (0, 1e5), "hdot_mps": (-500, 500), "vdown_mps": (-500, 2000),
