@@ -1,0 +1,162 @@
+"""`tloss check TRACE` and `tloss run --check` (issue 6: invariants as a product)."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from executive.trace import Trace
+from executive.tracefile import load_trace_with_header, write_trace
+from tloss import runner
+from tloss.check import options_from_header, run_checked, trace_header
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def cli(*argv, cwd=None):
+    env = {k: v for k, v in os.environ.items() if k != "TLOSS_DEBUG"}
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    return subprocess.run([sys.executable, "-m", "tloss.cli", *argv], cwd=cwd, capture_output=True,
+                          text=True, env=env, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def good(tmp_path_factory):
+    """A trace recorded by `tloss run --trace` at TLOSS 35 % (omissions and 01466 alarms happen)."""
+    d = tmp_path_factory.mktemp("check")
+    r = cli("run", "--tloss", "35", "--trace", "good.jsonl", cwd=d)
+    assert r.returncode == 0, r.stderr
+    header, records = load_trace_with_header(d / "good.jsonl")
+    return d, header, records
+
+
+def _write(d, name, header, records):
+    write_trace(records, d / name, header=header)
+    return str(d / name)
+
+
+def test_header_carries_what_check_needs(good):
+    _, header, records = good
+    assert header["program"] == "LM131R1" and header["tloss_model"] == {"percent": 35.0}
+    opts = options_from_header(header)
+    assert opts["rodcomp_exclusive"] is True and opts["too_few"] == 3 and opts["tloss"] is not None
+    assert any(r[1] == "alarm" and r[2] == "01466" for r in records)
+    # revisions without PRIO23 / without the lateness test: not checked for them
+    assert options_from_header({"program": "EARLY-AUTO-P66"}).get("rodcomp_exclusive") is False
+    assert "too_few" not in options_from_header({"program": "EARLY-AUTO-P66"})
+    assert "too_few" not in options_from_header({"program": "LUMINARY131"})
+    assert options_from_header({"program": "LM131R1", "padload": {"TOOFEW": 5}})["too_few"] == 5
+
+
+def test_check_good_trace_exits_0(good):
+    d, _, _ = good
+    r = cli("check", "good.jsonl", cwd=d)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "all invariants hold" in r.stdout and r.stderr == ""
+    r = cli("check", "-q", "good.jsonl", cwd=d)
+    assert r.returncode == 0 and r.stdout == ""
+
+
+def _violations(r):
+    assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
+    assert r.stderr == ""
+    return r.stdout.splitlines()[1:]
+
+
+def test_two_holders_at_once(good):
+    """A second interrupt taken while one is in progress: nesting and two holders, with the tick."""
+    d, header, records = good
+    recs = list(records)
+    i = next(i for i, r in enumerate(recs) if r[1] == "rupt" and r[0] > 5 * 1_024_000)
+    t = recs[i][0]
+    recs.insert(i + 1, (t, "rupt", "KEY1", ("KEY1",)))
+    recs.insert(i + 2, (t, "hold", "RUPT:KEY1", (1, -1)))
+    lines = _violations(cli("check", _write(d, "holders.jsonl", header, recs), cwd=d))
+    assert any(ln.startswith("no_nesting at tick %d:" % t) for ln in lines), lines
+    assert any(ln.startswith("one_holder at tick %d:" % t) for ln in lines), lines
+
+
+def test_01466_without_the_rule(good):
+    """An omission turned into one that raises no alarm although too few throttlings came before."""
+    d, header, records = good
+    recs = list(records)
+    i = next(i for i, r in enumerate(recs) if r[1] == "omission" and r[3][2])
+    t = recs[i][0]
+    jid, old, _ = recs[i][3]
+    recs[i] = (t, "omission", recs[i][2], (jid, old, False))
+    j = next(j for j in range(i + 1, len(recs)) if recs[j][1] == "alarm" and recs[j][2] == "01466")
+    del recs[j]
+    lines = _violations(cli("check", _write(d, "rule.jsonl", header, recs), cwd=d))
+    assert any(ln.startswith("rule_01466 at tick %d:" % t) for ln in lines), lines
+
+
+def test_tenth_task(good):
+    """Ten waitlist tasks at once (the pool has 9) without the 31203 BAILOUT."""
+    d, header, records = good
+    recs = list(records)
+    i = next(i for i, r in enumerate(recs) if r[1] == "task_sched" and r[0] > 3 * 1_024_000)
+    t = recs[i][0]
+    extra = [(t, "task_sched", f"FAKE{k}", (10_000 + k, t + 5_000_000, 400)) for k in range(9)]
+    recs[i + 1:i + 1] = extra
+    lines = _violations(cli("check", _write(d, "tasks.jsonl", header, recs), cwd=d))
+    assert any(ln.startswith("pool_limits at tick %d:" % t) and "tasks in use (limit 9)" in ln for ln in lines), lines
+
+
+def test_truncated_trace_is_bad_input(good):
+    d, _, _ = good
+    lines = (d / "good.jsonl").read_text().splitlines(keepends=True)
+    (d / "trunc.jsonl").write_text("".join(lines[:-1]))
+    r = cli("check", "trunc.jsonl", cwd=d)
+    assert r.returncode == 2 and r.stdout == "" and len(r.stderr.splitlines()) == 1
+    assert "truncated" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_run_check_default_scenario():
+    r = cli("run", "--check", "--json")
+    assert r.returncode == 0, r.stderr
+    json.loads(r.stdout)
+    assert r.stderr == ""
+
+
+@pytest.mark.parametrize("tloss", [25, 40])
+def test_run_check_tloss(tloss):
+    r = cli("run", "--check", "--tloss", str(tloss))
+    assert r.returncode == 0, r.stderr
+
+
+def test_run_check_and_trace_together(tmp_path):
+    r = cli("run", "--check", "--tloss", "30", "--trace", "t.jsonl", "--json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert cli("check", "t.jsonl", cwd=tmp_path).returncode == 0
+
+
+@pytest.mark.parametrize("scenario,tloss,program", [
+    ("hover-lr-bypassed", 40, None), ("attitude-hold-rod", 25, None), ("restart-burst", 40, None),
+    ("tloss-ramp", None, None), ("apollo13-p66", 40, "EARLY-AUTO-P66"), ("apollo13-p66", 25, "LUMINARY131"),
+])
+def test_real_machine_keeps_the_invariants(scenario, tloss, program):
+    cfg = runner.build_config(scenario=scenario, tloss=tloss, program=program)
+    summary, violations = run_checked(cfg)
+    assert violations == [], [str(v) for v in violations[:5]]
+
+
+@pytest.mark.xfail(reason="machine bug: VACRLEAS (Luminary 173 on) emits no trace record, so the pool and "
+                          "job replay cannot see the VAC given back (executive/machine.py vacrleas)", strict=False)
+def test_vacrleas_revisions_keep_the_invariants():
+    cfg = runner.build_config(program="LUMINARY178")
+    summary, violations = run_checked(cfg)
+    assert violations == [], [str(v) for v in violations[:5]]
+
+
+def test_run_checked_uses_the_given_trace():
+    cfg = runner.build_config(duration_s=8.0)
+    tr = Trace(detail=True)
+    summary, violations = run_checked(cfg, tr)
+    assert violations == [] and tr.records
+    assert trace_header(cfg, summary)["tloss_model"] == cfg["tloss"]
+    with pytest.raises(ValueError):
+        run_checked(cfg, Trace(detail=False))
