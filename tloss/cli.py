@@ -13,6 +13,7 @@ import os
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
+from .check import add_check_parser, add_run_check_option, check_run, trace_header
 from .errors import InputError
 
 TICKS_PER_S = 1_024_000
@@ -216,16 +217,16 @@ def cmd_run(args) -> int:
     trace = None
     if args.trace:
         _check_dir(args.trace)
-    if args.trace:  # (a future `--check` also needs the detailed trace here)
+    if args.trace or args.check:  # --check also needs the detailed trace
         from executive.trace import Trace
 
         trace = Trace(detail=True)
     summary = r.run(cfg, trace=trace) if trace is not None else r.run(cfg)
     if args.trace:
-        write_trace_file(trace.records, args.trace, _meta(summary))
-    # post-run checks (issue 6: `tloss run --check`) go here, before the result is printed
+        write_trace_file(trace.records, args.trace, trace_header(cfg, summary))
+    status = check_run(cfg, summary, trace.records) if args.check else 0  # violations: stderr, 1
     _out(_dump(summary) + "\n" if args.json else human_summary(summary))
-    return 0
+    return status
 
 
 def _meta(summary: dict) -> dict:
@@ -396,6 +397,7 @@ def build_parser() -> Parser:
     r.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
     r.add_argument("--trace", metavar="FILE", help="also write the detailed event trace to FILE")
     r.set_defaults(func=cmd_run)
+    add_run_check_option(r)
 
     s = sub.add_parser("sweep", help="run a TLOSS sweep and print the regime table",
                        formatter_class=Formatter,
@@ -459,6 +461,7 @@ def build_parser() -> Parser:
                         description="List the program revisions, one a line.",
                         epilog="example:\n  tloss programs", formatter_class=Formatter)
     pr.set_defaults(func=cmd_programs)
+    add_check_parser(sub)
     return p
 
 
