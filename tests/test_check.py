@@ -68,16 +68,18 @@ def _violations(r):
 
 
 def test_two_holders_at_once(good):
-    """A second interrupt taken while one is in progress: nesting and two holders, with the tick."""
+    """A job and an interrupt holding the processor at once (a job's hold inside an open interrupt),
+    and an interrupt taken inside another: reported with the tick."""
     d, header, records = good
     recs = list(records)
     i = next(i for i, r in enumerate(recs) if r[1] == "rupt" and r[0] > 5 * 1_024_000)
     t = recs[i][0]
-    recs.insert(i + 1, (t, "rupt", "KEY1", ("KEY1",)))
-    recs.insert(i + 2, (t, "hold", "RUPT:KEY1", (1, -1)))
+    job = next(r for r in recs[:i] if r[1] == "dispatch")
+    recs.insert(i + 1, (t, "hold", job[2], (3, job[3][0])))
+    recs.insert(i + 2, (t, "rupt", "KEY1", ("KEY1",)))
     lines = _violations(cli("check", _write(d, "holders.jsonl", header, recs), cwd=d))
+    assert any(ln.startswith("one_holder at tick %d:" % t) and "in progress" in ln for ln in lines), lines
     assert any(ln.startswith("no_nesting at tick %d:" % t) for ln in lines), lines
-    assert any(ln.startswith("one_holder at tick %d:" % t) for ln in lines), lines
 
 
 def test_01466_without_the_rule(good):
