@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow      # ~70 subprocesses and a sweep: about 8 s on 2 cores
+
 ROOT = Path(__file__).resolve().parents[1]
 
 S = '[scenario]\nname = "bad"\n'
