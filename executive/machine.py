@@ -587,6 +587,9 @@ class Machine:
             self.vacs[job.vac] = False
             job.vac = 0
             job.word = (job.word & ~((1 << self.prio_shift) - 1)) | self.novac_low9
+            self.trace.emit(self.env._now, "vacrleas", job.name, job.id)
+            if self._detail:
+                self._pools()
 
     def _ejscan(self, high: int) -> int:
         """EJSCAN: the core set (1..7) with the highest active word strictly above ``high``, or 0."""

@@ -146,8 +146,6 @@ def test_real_machine_keeps_the_invariants(scenario, tloss, program):
     assert violations == [], [str(v) for v in violations[:5]]
 
 
-@pytest.mark.xfail(reason="machine bug: VACRLEAS (Luminary 173 on) emits no trace record, so the pool and "
-                          "job replay cannot see the VAC given back (executive/machine.py vacrleas)", strict=False)
 def test_vacrleas_revisions_keep_the_invariants():
     cfg = runner.build_config(program="LUMINARY178")
     summary, violations = run_checked(cfg)

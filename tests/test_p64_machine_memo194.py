@@ -120,13 +120,9 @@ def _checked(tloss, skip=()):
 
 @pytest.mark.parametrize("tloss", [0, 20])
 def test_p64_detail_trace_passes_the_invariants(tloss):
-    # pool_limits aside: see the xfail below
+    # pool_limits has its own test below
     assert _checked(tloss, skip=("pool_limits",)) == []
 
 
-@pytest.mark.xfail(reason="executive.machine.Machine.vacrleas (LUMINARY178 has VACRLEAS before REFLASH) "
-                          "does not emit the `vacrleas` record the pool replay needs, so pool_limits sees a "
-                          "VAC still held; with the record emitted the P64 traces pass (0, 10, 20, 22, 25, 30 %)",
-                   strict=False)
 def test_p64_detail_trace_pool_limits():
     assert _checked(0, skip=()) == []
