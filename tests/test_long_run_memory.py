@@ -2,8 +2,8 @@
 (``Trace(detail=True, keep=False, sink=TraceSink(path))``), stays within bounded memory, and still gives
 the same summary as a run that keeps its records.
 
-Each measurement runs in a fresh subprocess (peak RSS from ``resource.getrusage``, so the test process's
-own memory does not count).  Scenario: hover-lr-bypassed (auto P66 hover, no touchdown) lengthened to
+Each measurement runs in a fresh subprocess (peak RSS = /proc/self/status VmHWM of that process, so the
+test process's own memory does not count).  Scenario: hover-lr-bypassed (auto P66 hover, no touchdown) lengthened to
 1, 5 and 10 simulated minutes at TLOSS 20 %.
 """
 from __future__ import annotations
@@ -21,11 +21,25 @@ ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = r"""
 import json, resource, sys
 from executive.trace import Trace
+
+
+def hwm_kib():
+    # VmHWM: this process image's peak RSS. (ru_maxrss is not used: Linux carries it over from the
+    # parent across fork + exec, so a large pytest parent would set the floor.)
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
 from executive.tracefile import TraceSink
 from tloss import runner
 minutes, path, keep = float(sys.argv[1]), sys.argv[2], sys.argv[3] == "keep"
 cfg = runner.build_config(scenario="hover-lr-bypassed", tloss=20, duration_s=60 * minutes)
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+base = hwm_kib()
 if keep:
     tr = Trace(detail=True)
     s = runner.run(cfg, tr)
@@ -34,7 +48,7 @@ else:
     with TraceSink(path, header={"program": cfg["program"], "tloss_model": cfg["tloss"]}) as sink:
         s = runner.run(cfg, Trace(detail=True, keep=False, sink=sink))
     n = sink.count
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+peak = hwm_kib()
 print(json.dumps({"peak_kib": peak, "before_run_kib": base, "records": n, "summary": s}, sort_keys=True))
 """
 
