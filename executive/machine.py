@@ -207,6 +207,7 @@ class Machine:
         self._t3_at = NEVER
         self._horizon = NEVER
         self._suppressed = False
+        self._fold_t = 0
         for t, f in self.tl.changes():
             # each TLOSS change is recorded at its own tick (records stay in tick order)
             if t <= self.env._now:
@@ -275,15 +276,22 @@ class Machine:
                 if to_chk < target:
                     target = to_chk
         env = self.env
+        now = self._fold_t
+        if now:
+            # resuming after a cost-only interrupt accounted in one step (_take_interrupt)
+            self._fold_t = 0
+            a.p0 = self._P(now)
+        else:
+            now = env._now
         if self._detail:
             label = "EXEC" if pre else a.name
             if label != self._hold_last:
                 self._hold_last = label
-                self.trace.emit(env._now, "hold", label, a.level, a.id)
+                self.trace.emit(now, "hold", label, a.level, a.id)
         if target >= _HALF_NEVER:
             self._gen += 1
             return
-        t = self._finish(env._now, target)
+        t = self._finish(now, target)
         g = self._gen = self._gen + 1
         if t >= self._horizon and a is not self.rupt and not (a is self.cur and a.inhint):
             # the interrupt request queued for the horizon comes first and reschedules this work
@@ -416,7 +424,28 @@ class Machine:
         if fn is None:
             return
         if fn.__class__ is int:
-            # a handler that only takes processor time (DOWNRUPT, T4RUPT): no generator needed
+            # a handler that only takes processor time (DOWNRUPT, T4RUPT): no generator needed.  When
+            # nothing else is queued before its end, it is accounted in one step: the interrupted
+            # activity simply gets no processor time until then (same ticks, same records, one event less)
+            env = self.env
+            now = env._now
+            top = self.jask or self.cur
+            if (not self.pending and (top.pre or top.rem > 0)
+                    and not (self.newjob > 0 and top is self.cur and top.kind == "JOB")
+                    and not (top is self.idle and self.newjob != -1)):
+                t_end = self._finish(now, fn)
+                q = env._queue
+                if not q or t_end < q[0][0]:
+                    if self._detail:
+                        tr = self.trace
+                        tr.emit(now, "rupt", v, v)
+                        label = "RUPT:" + v
+                        if label != self._hold_last:
+                            tr.emit(now, "hold", label, 1, -1)
+                            self._hold_last = label
+                        tr.emit(t_end, "rupt_end", v, v)
+                    self._fold_t = t_end
+                    return
             r = Activity("RUPT", "RUPT:" + v, None, 1)
             r.rem = fn
         else:
