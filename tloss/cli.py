@@ -54,6 +54,9 @@ def _scenario_args(p, tloss_help="TLOSS in percent of processor time stolen (def
     if tloss_help:
         p.add_argument("--tloss", metavar="PERCENT", type=_percent, help=tloss_help)
         p.add_argument("--seed", metavar="N", type=_int, help="random seed (default: the scenario's)")
+    p.add_argument("--job-cost-scale", metavar="X", type=_percent, dest="job_cost_scale",
+                   help="multiply every job cost of the cost table by X, for sensitivity studies "
+                        "(default: the scenario's, normally 1)")
 
 
 def _percent(s: str) -> float:
@@ -92,7 +95,7 @@ def _seconds(s: str) -> float:
 def _build_config(args, tloss=None, seed=None):
     r = _runner()
     return r.build_config(scenario=args.scenario, program=args.program,
-                          tloss=tloss, seed=seed)
+                          tloss=tloss, seed=seed, job_cost_scale=getattr(args, "job_cost_scale", None))
 
 
 def _dump(obj) -> str:
@@ -263,6 +266,8 @@ def _sweep_defaults(args) -> None:
             args.seeds = prev["seeds"]
         if args.seed is None and isinstance(prev.get("sweep_seed"), int):
             args.seed = prev["sweep_seed"]
+        if args.job_cost_scale is None and isinstance(prev.get("job_cost_scale"), (int, float)):
+            args.job_cost_scale = prev["job_cost_scale"]
     for k, v in SWEEP_DEFAULTS.items():
         if getattr(args, k) is None:
             setattr(args, k, v)
@@ -280,6 +285,7 @@ def cmd_sweep(args) -> int:
     for p in args.plot or []:
         plot_files += [t for t, _ in plot.targets(p)]
     spec = sweep.Spec(scenario=args.scenario, program=args.program, grid=grid, seeds=args.seeds,
+                      job_cost_scale=args.job_cost_scale,
                       sweep_seed=args.seed)
     plan = sweep.make_plan(spec)
     out = args.out or f"tloss-sweep-{plan.config_hash.split(':')[1][:10]}"

@@ -108,11 +108,15 @@ class Spec:
     grid: list[Decimal] = field(default_factory=list)
     seeds: int = 1
     sweep_seed: int = 0
+    job_cost_scale: float | None = None      # None: the scenario's own
 
     def params(self) -> dict:
-        return {"scenario": self.scenario, "program": self.program,
-                "tloss_grid": [fmt(g) for g in self.grid], "seeds": self.seeds,
-                "sweep_seed": self.sweep_seed}
+        p = {"scenario": self.scenario, "program": self.program,
+             "tloss_grid": [fmt(g) for g in self.grid], "seeds": self.seeds,
+             "sweep_seed": self.sweep_seed}
+        if self.job_cost_scale is not None:
+            p["job_cost_scale"] = self.job_cost_scale
+        return p
 
 
 @dataclass
@@ -135,7 +139,8 @@ def make_plan(spec: Spec, build_config=None) -> Plan:
     for t in spec.grid:
         for r in range(spec.seeds):
             seed = derive_seed(spec.sweep_seed, r)
-            cfg = build_config(scenario=spec.scenario, program=spec.program, tloss=float(t), seed=seed)
+            extra = {} if spec.job_cost_scale is None else {"job_cost_scale": spec.job_cost_scale}
+            cfg = build_config(scenario=spec.scenario, program=spec.program, tloss=float(t), seed=seed, **extra)
             try:
                 c = canonical(cfg)
             except (TypeError, ValueError) as e:
