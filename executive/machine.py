@@ -566,24 +566,25 @@ class Machine:
         self.trace.emit(self.env._now, "pools", "POOLS", sum(1 for s in self.sets if s is not None),
                         sum(self.vacs), len(self.tasks))
 
-    def novac(self, prio: int, name: str, *args, entry=None, fn=None):
-        """NOVAC (EXECUTIVE p.1097): a job with no VAC area; returns with INHINT still set (Errata B3)."""
-        occupied = 0
+    def _scanned(self) -> int:
+        """How many occupied core sets NOVAC3's lowest-first scan passes before a free one (its cost)."""
+        n = 0
         for s in self.sets:
             if s is None:
                 break
-            occupied += 1
+            n += 1
+        return n
+
+    def novac(self, prio: int, name: str, *args, entry=None, fn=None):
+        """NOVAC (EXECUTIVE p.1097): a job with no VAC area; returns with INHINT still set (Errata B3)."""
+        occupied = self._scanned()
         yield ops.INH_OP
         yield (W, self._c["NOVAC_BASE"] + occupied * self._c["NOVAC_PER_SET"], 0)
         return self._create(prio, name, False, args, entry, fn)
 
     def findvac(self, prio: int, name: str, *args, entry=None, fn=None):
         """FINDVAC (EXECUTIVE p.1097-1101): a job with a VAC area; returns with INHINT still set."""
-        occupied = 0
-        for s in self.sets:
-            if s is None:
-                break
-            occupied += 1
+        occupied = self._scanned()
         yield ops.INH_OP
         yield (W, self._c["FINDVAC_BASE"] + sum(self.vacs) * self._c["FINDVAC_PER_VAC"]
                + occupied * self._c["NOVAC_PER_SET"], 0)
