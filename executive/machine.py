@@ -494,9 +494,19 @@ class Machine:
             if self.halted:
                 return
             t = pnext[vector] = env._now + period
-            self._set_horizon()
+            h = self._t3_at
+            for x in pnext.values():
+                if x < h:
+                    h = x
+            self._horizon = h
             heappush(queue, (t, _NORMAL, next(eid), _Wake(None, fire)))
-            self.request(vector)
+            pending = self.pending
+            if not pending and self.rupt is None and (self.jask is not None or not self.cur.inhint):
+                pending.append(vector)            # request(vector), its common case written out
+                self._charge()
+                self._go()
+            else:
+                self.request(vector)
         ev = self.env.timeout(first - self.env._now)
         ev.callbacks.append(fire)
         pnext[vector] = first

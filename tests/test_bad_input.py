@@ -115,12 +115,14 @@ CASES = [
     ("sweep --jobs 0", ["sweep", "--jobs", "0", "--out", "g6"], "--jobs", ["g6"]),
     ("sweep unknown scenario", ["sweep", "--scenario", "nope", "--tloss", "1", "--out", "g7"],
      "unknown scenario", ["g7"]),
-    ("resume, TLOSS grid changed", ["sweep", "--tloss", "0,20", "--executor", "serial", "--out", "sw",
+    # each resume case has its own copy of the finished sweep: the cases run concurrently and a sweep
+    # directory admits one sweep at a time (its lock would otherwise answer first)
+    ("resume, TLOSS grid changed", ["sweep", "--tloss", "0,20", "--executor", "serial", "--out", "sw1",
                                     "--resume"], "configuration changed", []),
     ("resume, seeds changed", ["sweep", "--tloss", "0,10", "--seeds", "2", "--executor", "serial",
-                               "--out", "sw", "--resume"], "configuration changed", []),
+                               "--out", "sw2", "--resume"], "configuration changed", []),
     ("resume, program changed", ["sweep", "--tloss", "0,10", "--program", "EARLY-AUTO-P66",
-                                 "--executor", "serial", "--out", "sw", "--resume"], "configuration changed", []),
+                                 "--executor", "serial", "--out", "sw3", "--resume"], "configuration changed", []),
     ("resume, unreadable manifest", ["sweep", "--tloss", "1", "--executor", "serial", "--out", "badsw",
                                      "--resume"], "manifest", []),
     ("check truncated trace", ["check", "truncated.jsonl"], "truncated", []),
@@ -174,6 +176,9 @@ def results(tmp_path_factory):
     # a finished sweep to resume against a changed configuration
     r = _cli(["sweep", "--tloss", "0,10", "--executor", "serial", "--out", "sw"], d)
     assert r.returncode == 0, r.stderr
+    import shutil
+    for k in (1, 2, 3):
+        shutil.copytree(d / "sw", d / f"sw{k}")
     (d / "badsw").mkdir()
     (d / "badsw" / "manifest.json").write_text("{not json\n")
     before = _snapshot(d)

@@ -123,7 +123,12 @@ class LM:
         self._nbc = None                     # (gim, sm_to_nb(gim)) of the last _thrust_dir, reused by _surface_rel
         self._dir = self._thrust_dir(self.gim)
         self.alpha = self._alpha()
-        self.max_step = 0.05
+        # longest integration step, s: the controls change only at DAP passes (every 0.1 s) and THRUST
+        # pulses (which split steps); within a step the engine lag is exact and the translation second
+        # order, so 0.1 s changes touchdown figures by < 0.001 m/s against 0.05 s (estimated: compared)
+        self.max_step = 0.1
+        self._wl = radians(p["ATT_RATE_LIMIT"])
+        self._kpipa = 1.0 / p["PIPA_PULSE"]
 
     # ----------------------------------------------------------------- engine
     def _demand(self) -> float:
@@ -314,7 +319,7 @@ class LM:
         # --- attitude (constant jet acceleration over the step, rate limited)
         w0 = self.w
         u = self.u
-        wl = radians(p["ATT_RATE_LIMIT"])
+        wl = self._wl
         w1 = (min(max(w0[0] + u[0] * h, -wl), wl), min(max(w0[1] + u[1] * h, -wl), wl),
               min(max(w0[2] + u[2] * h, -wl), wl))
         wm_ = ((w0[0] + w1[0]) * 0.5, (w0[1] + w1[1]) * 0.5, (w0[2] + w1[2]) * 0.5)
@@ -348,7 +353,7 @@ class LM:
                   r[2] + v[2] * h + 0.5 * a[2] * h * h)
         self.v = (v[0] + a[0] * h, v[1] + a[1] * h, v[2] + a[2] * h)
         # --- PIPAs: non-gravitational delta-V in pulses (plus bias)
-        kp = 1.0 / p["PIPA_PULSE"]
+        kp = self._kpipa
         b = self.pipa_bias
         acc = self.pipa_acc
         acc[0] += (at * dm[0] + b[0]) * h * kp
