@@ -220,6 +220,25 @@ def cmd_run(args) -> int:
     trace = None
     if args.trace:
         _check_dir(args.trace)
+    if args.trace and not args.check and trace_text([], args.trace, {}) is None:
+        # the trace-file format: stream it to disk as the run goes (bounded memory on long runs)
+        from executive.trace import Trace
+        from executive.tracefile import TraceSink
+
+        meta = trace_header(cfg, {"scenario": cfg["scenario"], "program": cfg["program"],
+                                  "tloss_percent": r.tloss_percent_label(cfg["tloss"]), "seed": cfg["seed"]})
+        try:
+            sink = TraceSink(args.trace, header=meta)
+        except OSError as e:
+            raise InputError(f"cannot write {args.trace}: {e.strerror or e}") from None
+        try:
+            summary = r.run(cfg, trace=Trace(detail=True, keep=False, sink=sink))
+        except BaseException:
+            sink.abort()
+            raise
+        sink.close()
+        _out(_dump(summary) + "\n" if args.json else human_summary(summary))
+        return 0
     if args.trace or args.check:  # --check also needs the detailed trace
         from executive.trace import Trace
 
