@@ -225,18 +225,26 @@ def cmd_run(args) -> int:
         from executive.trace import Trace
         from executive.tracefile import TraceSink
 
-        meta = trace_header(cfg, {"scenario": cfg["scenario"], "program": cfg["program"],
-                                  "tloss_percent": r.tloss_percent_label(cfg["tloss"]), "seed": cfg["seed"]})
+        if os.path.isdir(args.trace):
+            raise InputError(f"cannot write {args.trace}: Is a directory")
+        label = getattr(r, "tloss_percent_label", None)
+        tl = cfg.get("tloss")
+        meta = trace_header(cfg, {"scenario": cfg.get("scenario"), "program": cfg.get("program"),
+                                  "tloss_percent": label(tl) if label and tl else None,
+                                  "seed": cfg.get("seed")})
         try:
             sink = TraceSink(args.trace, header=meta)
         except OSError as e:
             raise InputError(f"cannot write {args.trace}: {e.strerror or e}") from None
         try:
             summary = r.run(cfg, trace=Trace(detail=True, keep=False, sink=sink))
+            sink.close()
+        except OSError as e:
+            sink.abort()
+            raise InputError(f"cannot write {args.trace}: {e.strerror or e}") from None
         except BaseException:
             sink.abort()
             raise
-        sink.close()
         _out(_dump(summary) + "\n" if args.json else human_summary(summary))
         return 0
     if args.trace or args.check:  # --check also needs the detailed trace
