@@ -203,14 +203,16 @@ class Run:
         m.entries["EXTRAJOB"] = _extrajob
         k = machine_constants()["interrupts"]
         m.start()
-        first_readaccs = 200 * TPC
-        m.start_periodic("T5", k["T5"]["period"], first_readaccs + k["T5"]["phase_after_readaccs"]
-                         - 20 * k["T5"]["period"])
+        # t = 0 is the end of a SERVICER pass; the first READACCS comes 2 s later (READACCS's VARDELAY
+        # 2SECS).  The DAP is phase-locked 70 ms after every READACCS; 2 s is a whole number of DAP
+        # periods, so its first pass is at 70 ms.
+        readaccs_period_cs = 200
+        m.start_periodic("T5", k["T5"]["period"], k["T5"]["phase_after_readaccs"])
         m.start_periodic("T4", k["T4"]["period"], k["T4"]["phase"])
         m.start_periodic("DOWN", k["DOWN"]["period"], k["DOWN"]["phase"])
         m.tbase[5] = 0
         m.set_phase(5, phase_5_4())
-        m.schedule_task(200, "READACCS")
+        m.schedule_task(readaccs_period_cs, "READACCS")
         for ev in cfg["crew"]:
             m.at(round(ev["t_s"] * TPS), self._crew, ev)
 
