@@ -7,6 +7,8 @@ with the ideal-timing driver, the throttle in manual at ``thrust_N`` (so the LM 
 k = a_T/g > 1, which raises the horizontal loop gain: guidance assumes vertical thrust acceleration = g),
 starting with a small downrange velocity error, and measures the downrange-velocity oscillation:
 period (s) from successive zero crossings and growth per cycle from successive same-sign peaks.
+``att_model`` ("rcs" default, or "gts") selects the plant's pitch/roll attitude model (guidance/plant/lm.py):
+"gts" flies Q and R on the DPS trim gimbal with RCS only outside GTS_RCS_DEADBAND.
 """
 from __future__ import annotations
 
@@ -14,9 +16,11 @@ from .ideal import run_p66
 
 
 def oscillation(thrust_N: float, vh0: float = 0.3, t_max: float = 100.0, plant_params: dict | None = None,
-                pad=None) -> dict:
+                pad=None, att_model: str | None = None) -> dict:
     """Returns dict(periods=[...], peaks=[...], period_s=mean, growth_per_cycle=geometric mean ratio - 1,
-    k_start=a_T/g at the start, max_tilt_deg)."""
+    k_start=a_T/g at the start, max_tilt_deg).  att_model overrides plant_params' ATT_MODEL when given."""
+    if att_model is not None:
+        plant_params = dict(plant_params or {}, ATT_MODEL=att_model)
     r = run_p66({"h_m": 40.0, "vz_mps": 0.0, "vh_mps": vh0}, pad=pad,
                 crew_events=[(0.0, "auto_throttle", False), (0.0, "manual_thrust_N", thrust_N)],
                 t_max=t_max, plant_params=plant_params)

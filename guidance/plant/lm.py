@@ -31,6 +31,20 @@ acceleration-limited tracker of the ramped CDUD minus the FINDCDUW lag angle: in
 nulls the rate error to the commanded rate; outside it flies the time-optimal switching curve
 w_des = wD - sign(e) sqrt(2 alpha (|e| - db)); jet on-time modulation is represented by the
 average acceleration over the 0.1-s pass, |u| <= alpha = JET_ACCEL_FACTOR * 1JACC(mass).
+
+Optional trim-gimbal model, ATT_MODEL = "gts" (default "rcs" is exactly the model above).  P (yaw) stays the
+RCS tracker.  Q and R (pitch, roll) take their angular acceleration mainly from the DPS thrust-offset torque:
+  alpha_Q = F L sin(g_q) / I_Q,  alpha_R = F L sin(g_r) / I_R   (plus THRUST_OFFSET_Z / -THRUST_OFFSET_Y),
+  I = GTS_TORQUE_PER_JET / 1JACC(mass) (1/ACCS: ACCDOT = T L 1JACC / TORKJET1), L = GTS_LEVER_TABLE(mass);
+the trim-gimbal angles g move at +-GTS_RATE (|g| <= GTS_LIMIT), so the angular jerk is +-ACCDOT = F L rate / I,
+and the thrust direction tilts with them (body Z by sin g_q, body Y by -sin g_r).  Drive law (TRIM_GIMBAL_
+CONTROL_SYSTEM, third-order time-optimal, on every GTS_PASS_PERIOD-th pass, drive held between decisions,
+a zero-drive pause on reversal): with e the attitude error, w the rate error, a the offset acceleration and
+K = GTS_K_FACTOR * ACCDOT,  d = sgn(w + a|a|/(2K)),
+  NEGUSUM = K e + a (d w + a^2/(3K)) + d sqrt(K) (max(0, d w + a^2/(2K)))^(3/2),  drive = -sgn(NEGUSUM).
+RCS fires on Q/R only when |e| > GTS_RCS_DEADBAND (DB + FLAT): then the tracker above flies the error back to
+that band (jets net of the offset acceleration) while the gimbal is driven to null the offset (TIMEGMBL).
+The DAP is given the true offset acceleration (the LGC estimates AOS; not modelled).
 """
 from __future__ import annotations
 
@@ -129,6 +143,19 @@ class LM:
         self.max_step = 0.1
         self._wl = radians(p["ATT_RATE_LIMIT"])
         self._kpipa = 1.0 / p["PIPA_PULSE"]
+        # optional trim-gimbal pitch/roll model (module docstring); "rcs" leaves all of this unused
+        model = p.get("ATT_MODEL", "rcs")
+        if model not in ("rcs", "gts"):
+            raise ValueError(f"ATT_MODEL must be 'rcs' or 'gts', not {model!r}")
+        self._gts = model == "gts"
+        if self._gts:
+            self._off0 = self.off
+            self._gd = (0.0, 0.0)          # trim-gimbal angles (g_q, g_r), rad
+            self._gn = (0, 0)              # drive direction per axis, -1/0/+1
+            self._gpass = 0
+            self._g_rate = radians(p["GTS_RATE"])
+            self._g_lim = radians(p["GTS_LIMIT"])
+            self._gts_geom()
 
     # ----------------------------------------------------------------- engine
     def _demand(self) -> float:
@@ -210,6 +237,8 @@ class LM:
             self.dap_load(cmd)
         if self.idle or self.touchdown is not None:
             self.u = (0.0, 0.0, 0.0)
+            if self._gts:
+                self._gn = (0, 0)
             return
         if self.crew["attitude_hold"]:
             # attitude hold with no hand-controller input: hold the current attitude (CDUD := CDU)
@@ -230,6 +259,9 @@ class LM:
         db = radians(self.p["ATT_DEADBAND"])
         T = self.p["DAP_PERIOD"]
         wl = radians(self.p["ATT_RATE_LIMIT"])
+        if self._gts:
+            self._dap_gts(eb, w, tgt_rate, db, T, wl)
+            return
         u = []
         for i in range(3):
             a = self.alpha[i]
@@ -244,6 +276,102 @@ class LM:
             ui = (wdes - w[i]) / T
             u.append(min(max(ui, -a), a))
         self.u = (u[0], u[1], u[2])
+
+    # ------------------------------------------------- trim gimbal (ATT_MODEL = "gts")
+    def _gts_geom(self):
+        """Engine pivot-CG lever L (m) and Q, R inertias (kg m^2) at the current mass."""
+        p = self.p
+        t = p["GTS_LEVER_TABLE"]
+        ms, ls = t["mass_kg"], t["lever_m"]
+        k = min(max(bisect_left(ms, self.mass), 1), len(ms) - 1)
+        f = min(max((self.mass - ms[k - 1]) / (ms[k] - ms[k - 1]), 0.0), 1.0)
+        self._g_lever = ls[k - 1] + f * (ls[k] - ls[k - 1])
+        j = self.p["ONEJACC_TABLE"]
+        jq = radians(j["q_degs2"][k - 1] + f * (j["q_degs2"][k] - j["q_degs2"][k - 1]))
+        jr = radians(j["r_degs2"][k - 1] + f * (j["r_degs2"][k] - j["r_degs2"][k - 1]))
+        tj = p["GTS_TORQUE_PER_JET"]
+        self._g_inertia = (tj / jq, tj / jr)
+
+    def trim_gimbal_deg(self):
+        """Trim-gimbal angles (g_q, g_r) in degrees (0, 0 in the default "rcs" model)."""
+        if not self._gts:
+            return (0.0, 0.0)
+        return (degrees(self._gd[0]), degrees(self._gd[1]))
+
+    def _aos(self, f):
+        """Offset angular accelerations (Q, R) rad/s^2 from the thrust-offset torque at thrust f."""
+        oy, oz = self.off
+        fl = f * self._g_lever
+        iq, ir = self._g_inertia
+        return (fl * oz / iq, -fl * oy / ir)
+
+    def _dap_gts(self, eb, w, tgt_rate, db, T, wl):
+        p = self.p
+        self._gts_geom()
+        a0 = self.alpha[0]
+        # P axis: the RCS tracker, exactly as in the default model
+        err = eb[0]
+        ae = abs(err)
+        if ae <= db:
+            wdes = tgt_rate[0]
+        else:
+            s = sqrt(2.0 * a0 * (ae - db))
+            wdes = tgt_rate[0] - (s if err > 0 else -s)
+        wdes = min(max(wdes, -wl), wl)
+        u = [min(max((wdes - w[0]) / T, -a0), a0), 0.0, 0.0]
+        aos = self._aos(self.f)
+        self._gpass += 1
+        gts_turn = self._gpass % int(p["GTS_PASS_PERIOD"]) == 0
+        dbr = radians(p["GTS_RCS_DEADBAND"])
+        kf = p["GTS_K_FACTOR"]
+        fl = self.f * self._g_lever * self._g_rate
+        gn = list(self._gn)
+        for i in (1, 2):
+            a = self.alpha[i]
+            al = aos[i - 1]
+            kt = fl / self._g_inertia[i - 1]           # true angular jerk of a gimbal drive, rad/s^3
+            err = eb[i]
+            ae = abs(err)
+            if ae > dbr:
+                # RCS outside the wide band: back to its edge, net of the offset; TIMEGMBL nulls the offset
+                s = sqrt(2.0 * a * (ae - dbr))
+                wdes = min(max(tgt_rate[i] - (s if err > 0 else -s), -wl), wl)
+                u[i] = min(max((wdes - w[i]) / T - al, -a), a)
+                gn[i - 1] = (-1 if al > 0 else 1) if abs(al) > 0.5 * kt * T else 0
+                continue
+            if not gts_turn:
+                continue
+            K = kf * kt
+            if K <= 0.0:
+                gn[i - 1] = 0
+                continue
+            we = w[i] - tgt_rate[i]
+            d = 1.0 if we + al * abs(al) / (2.0 * K) >= 0.0 else -1.0
+            x = d * we + al * al / (2.0 * K)
+            x = x if x > 0.0 else 0.0
+            neg = K * err + al * (d * we + al * al / (3.0 * K)) + d * sqrt(K) * x * sqrt(x)
+            n = -1 if neg > 0.0 else (1 if neg < 0.0 else 0)
+            gn[i - 1] = 0 if n * gn[i - 1] < 0 else n       # zero-drive pause on a reversal
+        self._gn = (gn[0], gn[1])
+        self.u = (u[0], u[1], u[2])
+
+    def _gts_step(self, h, favg):
+        """Move the trim gimbal over the step; return the total body acceleration (jets + offset torque)."""
+        gq, gr = self._gd
+        nq, nr = self._gn
+        r = self._g_rate * h
+        lim = self._g_lim
+        gq1 = min(max(gq + nq * r, -lim), lim)
+        gr1 = min(max(gr + nr * r, -lim), lim)
+        self._gd = (gq1, gr1)
+        oy0, oz0 = self._off0
+        fl = favg * self._g_lever
+        iq, ir = self._g_inertia
+        aq = fl * (oz0 + sin(0.5 * (gq + gq1))) / iq      # mean over the step (gimbal angle linear in t)
+        ar = -fl * (oy0 - sin(0.5 * (gr + gr1))) / ir
+        self.off = (oy0 - sin(gr1), oz0 + sin(gq1))
+        u = self.u
+        return (u[0], u[1] + aq, u[2] + ar)
 
     def _rate_estimate(self):
         d = self.p["RATE_EST_DELAY"]
@@ -318,7 +446,7 @@ class LM:
         self.f = f1
         # --- attitude (constant jet acceleration over the step, rate limited)
         w0 = self.w
-        u = self.u
+        u = self._gts_step(h, favg) if self._gts else self.u
         wl = self._wl
         w1 = (min(max(w0[0] + u[0] * h, -wl), wl), min(max(w0[1] + u[1] * h, -wl), wl),
               min(max(w0[2] + u[2] * h, -wl), wl))
