@@ -367,7 +367,7 @@ class Machine:
                     a.gran = op[2]
                     a.done = 0
                     a.skip = -1
-                    now = self.env._now
+                    now = self.env._now          # _begin(a), written out: once per work operation
                     if now == self._pt:
                         a.p0 = self._pv
                     else:
