@@ -26,113 +26,19 @@ The machine knows nothing of guidance: flight-program code comes in as generator
 from __future__ import annotations
 
 import bisect
-from dataclasses import dataclass, field
-from heapq import heappush
 
 import simpy
 
 from . import ops
+from .activities import Activity, Job, PhaseEntry, PhaseItem, Restart, Task
+from . import heap
+from .heap import Wake as _Wake
+from .ops import CHK, DELAY, END, INH, JASK, PRIO, REL, SLEEP, W
 from .data_tables import Costs, machine_constants
 from .trace import Trace
 
-W, CHK, INH, REL, PRIO, END, SLEEP, DELAY, JASK = range(9)
 NEVER = 1 << 62
 _HALF_NEVER = NEVER // 2
-_NORMAL = 1                    # simpy.events.NORMAL: the priority env.timeout schedules with
-
-
-class _Wake:
-    """A minimal SimPy event for the hot paths: what ``env.timeout(d, value)`` + one callback does,
-    without Timeout's checks.  It goes on the same heap with the same (time, priority, eid) key, so
-    the event order is exactly that of ``env.timeout``."""
-
-    __slots__ = ("callbacks", "_value", "_ok")
-
-    def __init__(self, value, cb):
-        self.callbacks = [cb]
-        self._value = value
-        self._ok = True
-
-
-class Restart(Exception):
-    """Raised by BAILOUT/POODOO inside code: the current activity is abandoned and ENEMA runs."""
-
-    def __init__(self, code: int, how: str):
-        super().__init__(f"{how} {code:05o}")
-        self.code = code
-        self.how = how
-
-
-class Activity:
-    """Something that can hold the processor: its generator and the state of its current work."""
-
-    __slots__ = ("kind", "name", "gen", "rem", "gran", "done", "p0", "pre", "inhint", "level", "id",
-                 "vector", "skip")
-
-    def __init__(self, kind: str, name: str, gen, level: int):
-        self.kind = kind          # 'RUPT', 'JASK', 'JOB', 'IDLE'
-        self.name = name
-        self.gen = gen
-        self.rem = 0              # processor ticks left in the current work operation
-        self.gran = 0             # check-point spacing of that operation (0: basic code)
-        self.done = 0             # processor ticks done in that operation
-        self.p0 = 0               # P(t) when the current accounting interval began
-        self.pre = 0              # Executive overhead (ticks) to run before the activity's own work
-        self.inhint = False
-        self.level = level
-        self.id = -1
-        self.vector = None
-        self.skip = -1            # a check point at done == skip is not taken (just resumed there)
-
-
-class Job(Activity):
-    """A job in a core set: priority word, VAC, sleep state."""
-
-    __slots__ = ("prio", "word", "vac", "asleep", "wake_key", "entry", "created")
-
-    def __init__(self, jid: int, name: str, prio: int, word: int, vac: int, entry: str, now: int):
-        super().__init__("JOB", name, None, 3)
-        self.id = jid
-        self.prio = prio
-        self.word = word
-        self.vac = vac
-        self.asleep = False
-        self.wake_key = None
-        self.entry = entry
-        self.created = now
-
-
-class Task:
-    """A Waitlist entry: due tick, name, and the code to run (a function or a continuation)."""
-
-    __slots__ = ("due", "seq", "name", "fn", "args", "gen", "id")
-
-    def __init__(self, due, seq, name, fn, args, gen, tid):
-        self.due, self.seq, self.name, self.fn, self.args, self.gen, self.id = due, seq, name, fn, args, gen, tid
-
-    def key(self):
-        return (self.due, self.seq)
-
-
-@dataclass
-class PhaseItem:
-    """One thing a restart group re-creates: a job (NOVAC/FINDVAC) or a task (delay after TBASE)."""
-
-    what: str                 # 'job' or 'task'
-    name: str                 # entry name registered with the machine
-    prio: int = 0             # job: PRIO (octal number)
-    findvac: bool = True      # job: FINDVAC (True) or NOVAC
-    delay_cs: int = 0         # task: delay after the group's TBASE
-    args: tuple = ()
-
-
-@dataclass
-class PhaseEntry:
-    """A restart group's phase (PHASCHNG): its number and what a restart re-creates from it."""
-
-    phase: int
-    items: list = field(default_factory=list)
-    kind: str = "A"           # 'A' fixed, 'B' job + fixed, 'C' variable (PHASE_TABLE_MAINTENANCE)
 
 
 class Machine:
@@ -144,6 +50,7 @@ class Machine:
         self.TPC = c["clock"]["ticks_per_cs"]
         self.TPS = c["clock"]["ticks_per_second"]
         self.env = env or simpy.Environment()
+        self._push = heap.pusher(self.env)
         self.tl = tloss
         self._P = tloss.P
         self._finish = tloss.finish
@@ -298,7 +205,7 @@ class Machine:
             self._suppressed = True
             return
         self._suppressed = False
-        heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(g, self._on_done)))
+        self._push(t, _Wake(g, self._on_done))
 
     def _on_done(self, ev) -> None:
         if ev._value != self._gen or self.halted:
@@ -434,8 +341,8 @@ class Machine:
                     and not (self.newjob > 0 and top is self.cur and top.kind == "JOB")
                     and not (top is self.idle and self.newjob != -1)):
                 t_end = self._finish(now, fn)
-                q = env._queue
-                if not q or t_end < q[0][0]:
+                first = heap.next_time(env)
+                if first is None or t_end < first:
                     if self._detail:
                         tr = self.trace
                         tr.emit(now, "rupt", v, v)
@@ -485,9 +392,7 @@ class Machine:
     def start_periodic(self, vector: str, period: int, first: int) -> None:
         """A counter that requests ``vector`` every ``period`` ticks from tick ``first`` on."""
         env = self.env
-        queue = env._queue
-        eid = env._eid
-
+        push = self._push
         pnext = self._pnext
 
         def fire(ev, vector=vector, period=period):
@@ -499,7 +404,7 @@ class Machine:
                 if x < h:
                     h = x
             self._horizon = h
-            heappush(queue, (t, _NORMAL, next(eid), _Wake(None, fire)))
+            push(t, _Wake(None, fire))
             pending = self.pending
             if not pending and self.rupt is None and (self.jask is not None or not self.cur.inhint):
                 pending.append(vector)            # request(vector), its common case written out
@@ -768,7 +673,7 @@ class Machine:
         now = env._now
         t = self._t3_at = now + max(0, self.tasks[0].due - now)
         self._set_horizon()
-        heappush(env._queue, (t, _NORMAL, next(env._eid), _Wake(g, self._t3_fire)))
+        self._push(t, _Wake(g, self._t3_fire))
 
     def _t3_fire(self, ev) -> None:
         if ev._value != self._t3_gen or self.halted:

@@ -42,6 +42,7 @@ from fractions import Fraction
 from hypothesis import strategies as st
 
 from . import ops
+from . import stealing as models
 from .machine import Machine, PhaseEntry, PhaseItem
 from .trace import Trace
 
@@ -304,11 +305,9 @@ def workloads(draw, max_jobs: int = 5, max_tasks: int = 4, max_work_mct: int = 3
 @st.composite
 def tloss_profiles(draw, max_fraction: float = 0.5, kinds=("constant", "profile", "bursts", "counters"),
                    horizon: int = 3 * SECOND):
-    """A random TLOSS model from ``tloss.models``: a constant fraction, a piecewise-linear profile
+    """A random TLOSS model from ``executive.stealing``: a constant fraction, a piecewise-linear profile
     (with steps), discrete bursts, or counter sources switched on and off; stolen fraction at most
     ``max_fraction``."""
-    from tloss import models
-
     top = int(max_fraction * 1000)
     frac = st.integers(0, top).map(lambda x: Fraction(x, 1000))
     kind = draw(st.sampled_from(kinds))

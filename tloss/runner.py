@@ -35,7 +35,7 @@ from guidance.servicer import init_state
 from guidance.plant.lm import LM
 from jobs.program import FlightProgram, load_program, program_names, phase_5_4
 
-from . import models
+from .models import tloss_model, tloss_percent_label
 from .errors import InputError
 from .metrics import summarize
 from .scenario import builtin_names, resolve, validate
@@ -108,32 +108,6 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides
     cfg = validate(raw, program_names(), set(pad_names))
     cfg["scenario"] = name
     return cfg
-
-
-def tloss_model(t: dict):
-    """The TLOSS model object of a config's [tloss] table."""
-    if "percent" in t:
-        return models.Constant(models.as_fraction(repr(float(t["percent"]))) / 100)
-    if "profile" in t:
-        return models.Profile([(round(ts * TPS), models.as_fraction(repr(float(p))) / 100) for ts, p in t["profile"]])
-    if "sources" in t:
-        return models.counter_sources([(models.as_fraction(repr(float(s["rate"]))), round(s["start_s"] * TPS),
-                                        None if s["stop_s"] is None else round(s["stop_s"] * TPS))
-                                       for s in t["sources"]])
-    b = t["bursts"]
-    return models.Bursts(b["mct"], round(b["period_ms"] * TPS / 1000), round(b["phase_ms"] * TPS / 1000))
-
-
-def tloss_percent_label(t: dict):
-    """The single TLOSS percentage a summary reports (the constant, or the profile's peak)."""
-    if "percent" in t:
-        return t["percent"]
-    if "profile" in t:
-        return max(p for _, p in t["profile"])
-    if "sources" in t:
-        return sum(s["rate"] for s in t["sources"]) * 12 / TPS * 100
-    b = t["bursts"]
-    return b["mct"] * 12 / (b["period_ms"] * TPS / 1000) * 100
 
 
 def _extra_jobs(m, n, prio):

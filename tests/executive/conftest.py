@@ -6,7 +6,7 @@ import pytest
 from executive.data_tables import Costs
 from executive.machine import Machine
 from executive.trace import Trace
-from tloss.models import Constant
+from executive.stealing import Constant
 
 MCT = 12          # ticks per MCT
 CS = 10_240       # ticks per centisecond

@@ -7,7 +7,7 @@ import pytest
 from executive import invariants as inv
 from executive import ops
 from executive.invariants import NoDetailError, Violation, check
-from tloss.models import Constant
+from executive.stealing import Constant
 
 from conftest import CS, make
 

@@ -17,7 +17,7 @@ import pytest
 from executive import ops
 from executive.data_tables import Costs
 from executive.machine import PhaseEntry, PhaseItem
-from tloss.models import Constant, counter_sources
+from executive.stealing import Constant, counter_sources
 
 from conftest import CS, MCT, PINNED, make, recs, ticks
 
@@ -671,7 +671,7 @@ def test_ninth_spawned_job_is_1202_and_restart_not_an_exception():
 
 
 def test_tloss_changes_are_recorded_at_their_ticks():
-    from tloss.models import Profile
+    from executive.stealing import Profile
     m, tr = make(Profile([(0, 0), (5_000, "0.1"), (5_000, "0.3")]))
     m.run(10_000)
     m.finish()

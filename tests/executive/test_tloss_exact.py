@@ -8,7 +8,7 @@ from fractions import Fraction
 from hypothesis import given, settings, strategies as st
 
 from executive import ops
-from tloss.models import Bursts, Constant, Profile
+from executive.stealing import Bursts, Constant, Profile
 
 from conftest import make, ticks
 

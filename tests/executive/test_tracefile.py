@@ -10,7 +10,7 @@ from executive import ops
 from executive.invariants import check
 from executive.trace import Trace
 from executive.tracefile import TraceFileError, TraceSink, load_trace, load_trace_with_header, write_trace
-from tloss.models import Constant
+from executive.stealing import Constant
 
 from conftest import make
 

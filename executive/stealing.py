@@ -1,0 +1,315 @@
+"""Cycle stealing: how much processor time counter increments take (TLOSS), as a function of time.
+
+Every model answers two questions exactly, in integer master-clock ticks:
+
+- ``P(t)``: processor ticks left to the program in ``[0, t)`` (``t - P(t)`` were stolen);
+- ``finish(t0, w)``: the first tick ``t >= t0`` by which ``w`` processor ticks have been available
+  since ``t0`` (``P(t) - P(t0) >= w``).
+
+For the smooth models ``P(t) = floor(A(t))`` with ``A(t)`` the integral of the non-stolen fraction
+``1 - f``: counter cycles are taken as early as the fraction allows, so a work of ``W`` ticks started
+at 0 under constant ``f`` ends at exactly ``ceil(W / (1 - f))``.  Fractions are exact rationals
+(``fractions.Fraction``): percentages given as decimal strings stay exact (15.00 % is 3/20).
+
+Models:
+- ``Constant(f)``: a constant stolen fraction;
+- ``Profile(points)``: piecewise-linear over time (``(tick, fraction)`` points; steps are allowed by
+  repeating a tick); constant after the last point;
+- ``counter_sources(sources)``: counter inputs given as increments per second (1 MCT each), each
+  switched on and off at given times: a piecewise-constant ``Profile`` (two radar CDUs at 6,400/s
+  each steal exactly 12,800 x 12 / 1,024,000 = 15 %);
+- ``Bursts(n_mct, period, phase)``: ``n_mct`` MCT stolen in one block every ``period`` ticks, the
+  discrete counterpart used to validate the smooth models.
+"""
+from __future__ import annotations
+
+import bisect
+import math
+from fractions import Fraction
+from decimal import Decimal
+
+from .clock import TICKS_PER_MCT, TICKS_PER_SECOND
+
+__all__ = ["as_fraction", "Constant", "Profile", "counter_sources", "Bursts"]
+
+
+def as_fraction(x) -> Fraction:
+    """An exact fraction from an int, Fraction, Decimal, decimal string or float (floats via repr)."""
+    if isinstance(x, Fraction):
+        return x
+    if isinstance(x, (int, Decimal)):
+        return Fraction(x)
+    if isinstance(x, str):
+        return Fraction(Decimal(x))
+    if isinstance(x, float):
+        if not math.isfinite(x):
+            raise ValueError(f"not a finite number: {x!r}")
+        return Fraction(Decimal(repr(x)))
+    raise TypeError(f"cannot make a fraction of {x!r}")
+
+
+def _check_fraction(f: Fraction) -> Fraction:
+    if not (0 <= f < 1):
+        raise ValueError(f"a stolen fraction must lie in [0, 1): {float(f)!r}")
+    return f
+
+
+class Constant:
+    """A constant stolen fraction ``f`` (0 <= f < 1)."""
+
+    __slots__ = ("f", "_p", "_q", "_qp")
+
+    def __init__(self, f):
+        self.f = _check_fraction(as_fraction(f))
+        self._p = self.f.numerator
+        self._q = self.f.denominator
+        self._qp = self._q - self._p
+
+    def P(self, t: int) -> int:
+        # floor(t * (q - p) / q)
+        return (t * self._qp) // self._q
+
+    def finish(self, t0: int, w: int) -> int:
+        # smallest t with floor(t (q-p)/q) >= X  <=>  t >= X q / (q-p)
+        x = (t0 * self._qp) // self._q + w
+        return -((-x * self._q) // self._qp)
+
+    def fraction_at(self, t: int) -> Fraction:
+        return self.f
+
+    def changes(self):
+        """(tick, fraction) where the fraction changes: for the trace."""
+        return [(0, self.f)]
+
+    def describe(self) -> str:
+        return f"constant {float(self.f) * 100:.4g} %"
+
+
+class Profile:
+    """Piecewise-linear stolen fraction through ``points`` = [(tick, fraction), ...].
+
+    Ticks must not decrease; a repeated tick makes a step.  Before the first point the first
+    fraction holds, after the last point the last one.
+    """
+
+    def __init__(self, points):
+        pts = [(int(t), _check_fraction(as_fraction(f))) for t, f in points]
+        if not pts:
+            raise ValueError("a profile needs at least one point")
+        for (ta, _), (tb, _) in zip(pts, pts[1:]):
+            if tb < ta:
+                raise ValueError(f"profile times decrease ({ta} then {tb})")
+        if pts[0][0] > 0:
+            pts.insert(0, (0, pts[0][1]))
+        elif pts[0][0] < 0:
+            raise ValueError("profile times must be >= 0")
+        # segments (t_a, t_b, f_a, f_b, A(t_a)) with A the integral of (1 - f); for speed each also
+        # carries integers (c0, c1, c2, M) with floor(A(t_a + d)) = (c0 + c1 d - c2 d^2) // M exactly
+        segs = []
+        coef = []
+        a = Fraction(0)
+        for (ta, fa), (tb, fb) in zip(pts, pts[1:]):
+            if tb == ta:
+                continue
+            segs.append((ta, tb, fa, fb, a))
+            L = tb - ta
+            q = math.lcm(fa.denominator, fb.denominator)
+            pa, pb = fa.numerator * (q // fa.denominator), fb.numerator * (q // fb.denominator)
+            an, ad = a.numerator, a.denominator
+            M = ad * 2 * L * q
+            coef.append((an * 2 * L * q, M - 2 * L * ad * pa, (pb - pa) * ad, M))
+            a += L * (1 - (fa + fb) / 2)
+        self._segs = segs
+        self._coef = coef
+        self._tail = (pts[-1][0], pts[-1][1], a)
+        ft = pts[-1][1]
+        self._tailc = (pts[-1][0], a.numerator * ft.denominator, (ft.denominator - ft.numerator) * a.denominator,
+                       a.denominator * ft.denominator)
+        self._starts = [s[0] for s in segs]
+        self.points = pts
+
+    # A(t) exact
+    def _A(self, t: int) -> Fraction:
+        tt, ft, at = self._tail
+        if t >= tt:
+            return at + (t - tt) * (1 - ft)
+        i = bisect.bisect_right(self._starts, t) - 1
+        ta, tb, fa, fb, a = self._segs[i]
+        d = t - ta
+        L = tb - ta
+        return a + d - (fa * d + (fb - fa) * d * d / (2 * L))
+
+    def P(self, t: int) -> int:
+        tt, n0, n1, den = self._tailc
+        if t >= tt:
+            return (n0 + (t - tt) * n1) // den
+        i = bisect.bisect_right(self._starts, t) - 1
+        if i < 0:
+            i = 0
+        c0, c1, c2, M = self._coef[i]
+        d = t - self._starts[i]
+        return (c0 + c1 * d - c2 * d * d) // M
+
+
+    def finish(self, t0: int, w: int) -> int:
+        x = self.P(t0) + w
+        # find the segment in which A reaches x
+        tt, ft, at = self._tail
+        if at <= x:
+            # in the constant tail: t >= tt + (x - at) / (1 - ft)
+            t = tt + math.ceil((x - at) / (1 - ft))
+            return max(t, t0)
+        lo = t0
+        for ta, tb, fa, fb, a in self._segs:
+            if tb <= t0:
+                continue
+            a_end = a + (tb - ta) * (1 - (fa + fb) / 2)
+            if a_end < x:
+                continue
+            # solve a + (1 - fa) d - k d^2 = x for d in [0, L], k = (fb - fa) / (2 L), in the
+            # cancellation-free form d = 2 (x - a) / (c1 + sqrt(c1^2 - 4 k (x - a)))
+            L = tb - ta
+            k = float((fb - fa) / (2 * L))
+            c1 = float(1 - fa)
+            xa = float(x - a)
+            d = 2.0 * xa / (c1 + math.sqrt(max(c1 * c1 - 4.0 * k * xa, 0.0)))
+            return self._first_at_least(x, max(lo, ta + int(d)), lo)
+        raise AssertionError("unreachable")
+
+    def _first_at_least(self, x: int, guess: int, lo: int) -> int:
+        """The smallest tick t >= lo with P(t) >= x, searched exactly around a close guess."""
+        P = self.P
+        if P(guess) >= x:
+            hi = guess
+            step = 1
+            low = guess - 1
+            while low > lo and P(low) >= x:
+                hi = low
+                step *= 2
+                low = hi - step
+            low = max(low, lo - 1)
+        else:
+            low = guess
+            step = 1
+            hi = guess + 1
+            while P(hi) < x:
+                low = hi
+                step *= 2
+                hi = low + step
+        # invariant: P(low) < x (or low < lo), P(hi) >= x
+        while hi - low > 1:
+            mid = (low + hi) // 2
+            if mid >= lo and P(mid) >= x:
+                hi = mid
+            else:
+                low = mid
+        return max(hi, lo)
+
+    def fraction_at(self, t: int) -> Fraction:
+        tt, ft, _ = self._tail
+        if t >= tt:
+            return ft
+        i = bisect.bisect_right(self._starts, t) - 1
+        ta, tb, fa, fb, _ = self._segs[i]
+        return fa + (fb - fa) * Fraction(t - ta, tb - ta)
+
+    def changes(self, sample: int = 2 * TICKS_PER_SECOND):
+        """(tick, fraction) for the trace: every point, and along a sloped segment a sample every
+        ``sample`` ticks (2 s by default) so that a timeline can draw a ramp."""
+        out = []
+        for (ta, fa), (tb, fb) in zip(self.points, self.points[1:]):
+            out.append((ta, fa))
+            if fb != fa and tb > ta:
+                t = ta + sample
+                while t < tb:
+                    out.append((t, fa + (fb - fa) * Fraction(t - ta, tb - ta)))
+                    t += sample
+        out.append(self.points[-1])
+        return out
+
+    def describe(self) -> str:
+        return "profile " + ", ".join(f"{t / TICKS_PER_SECOND:g}s:{float(f) * 100:.4g}%" for t, f in self.points)
+
+
+def counter_sources(sources) -> Profile | Constant:
+    """A piecewise-constant model from counter inputs.
+
+    ``sources`` = [(counts_per_second, start_tick, stop_tick_or_None), ...]; each count costs
+    1 MCT = 12 ticks of the 1,024,000 ticks in a second.
+    """
+    edges = {0}
+    srcs = []
+    for rate, start, stop in sources:
+        r = as_fraction(rate)
+        if r < 0:
+            raise ValueError("a counter rate cannot be negative")
+        srcs.append((r, int(start), None if stop is None else int(stop)))
+        edges.add(int(start))
+        if stop is not None:
+            edges.add(int(stop))
+    ts = sorted(edges)
+
+    def frac(t):
+        s = sum((r for r, a, b in srcs if a <= t and (b is None or t < b)), Fraction(0))
+        return s * TICKS_PER_MCT / TICKS_PER_SECOND
+
+    if len(ts) == 1:
+        return Constant(frac(0))
+    pts = []
+    prev = None
+    for t in ts:
+        f = frac(t)
+        if prev is not None:
+            pts.append((t, prev))
+        pts.append((t, f))
+        prev = f
+    return Profile(pts)
+
+
+class Bursts:
+    """``n_mct`` MCT stolen in one block every ``period`` ticks, the first block at ``phase``."""
+
+    __slots__ = ("b", "period", "phase", "n_mct")
+
+    def __init__(self, n_mct: int, period: int, phase: int = 0):
+        self.n_mct = int(n_mct)
+        self.b = int(n_mct) * TICKS_PER_MCT
+        self.period = int(period)
+        self.phase = int(phase) % self.period if period else 0
+        if self.period <= 0 or not (0 <= self.b < self.period):
+            raise ValueError("bursts need 0 <= n_mct * 12 < period")
+
+    def _S(self, t: int) -> int:
+        # stolen ticks in [0, t)
+        u = t - self.phase
+        if u <= 0:
+            return 0
+        k, r = divmod(u, self.period)
+        return k * self.b + min(self.b, r)
+
+    def P(self, t: int) -> int:
+        return t - self._S(t)
+
+    def finish(self, t0: int, w: int) -> int:
+        x = self.P(t0) + w
+        # P over one period rises by period - b; invert piecewise
+        free = self.period - self.b
+        if x <= self.phase:
+            return x
+        y = x - self.phase  # processor ticks needed after the phase point
+        k, r = divmod(y, free)
+        if r == 0:
+            # the k-th period's free part ends exactly: t = phase + k*period
+            t = self.phase + k * self.period
+        else:
+            t = self.phase + k * self.period + self.b + r
+        return max(t, t0)
+
+    def fraction_at(self, t: int) -> Fraction:
+        return Fraction(self.b, self.period)
+
+    def changes(self):
+        return [(0, Fraction(self.b, self.period))]
+
+    def describe(self) -> str:
+        return f"bursts of {self.n_mct} MCT every {self.period} ticks ({100 * self.b / self.period:.4g} %)"
