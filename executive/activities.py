@@ -23,23 +23,23 @@ class Restart(Exception):
 class Activity:
     """Something that can hold the processor: its generator and the state of its current work."""
 
-    __slots__ = ("kind", "name", "gen", "rem", "gran", "done", "p0", "pre", "inhint", "level", "id",
-                 "vector", "skip")
+    __slots__ = ("kind", "name", "gen", "remaining", "check_every", "done", "p_start", "overhead",
+                 "inhint", "level", "id", "vector", "no_check_at")
 
     def __init__(self, kind: str, name: str, gen, level: int):
-        self.kind = kind          # 'RUPT', 'JASK', 'JOB', 'IDLE'
+        self.kind = kind            # 'RUPT', 'JASK', 'JOB', 'IDLE'
         self.name = name
-        self.gen = gen
-        self.rem = 0              # processor ticks left in the current work operation
-        self.gran = 0             # check-point spacing of that operation (0: basic code)
-        self.done = 0             # processor ticks done in that operation
-        self.p0 = 0               # P(t) when the current accounting interval began
-        self.pre = 0              # Executive overhead (ticks) to run before the activity's own work
+        self.gen = gen              # the code: a generator of operations (executive.ops); None: cost only
+        self.remaining = 0          # processor ticks left in the current work operation
+        self.check_every = 0        # NEWJOB check-point spacing of that operation (0: basic code)
+        self.done = 0               # processor ticks done in that operation
+        self.p_start = 0            # P(t) when the current accounting interval began
+        self.overhead = 0           # Executive overhead (ticks) to run before the activity's own work
         self.inhint = False
-        self.level = level
+        self.level = level          # 1 interrupt, 2 jask, 3 job, 4 idle
         self.id = -1
-        self.vector = None
-        self.skip = -1            # a check point at done == skip is not taken (just resumed there)
+        self.vector = None          # interrupt vector (RUPT, JASK)
+        self.no_check_at = -1       # a check point at done == no_check_at is not taken (just resumed there)
 
 
 class Job(Activity):

@@ -40,7 +40,7 @@ def _cost_file() -> dict:
 class Costs:
     """The cost table in MCT, by section and name; ``job_scale`` multiplies the [jobs] section.
 
-    ``costs.ticks(section, name)`` gives master-clock ticks (12 per MCT), rounded to whole MCT after
+    ``costs.ticks(section, name)`` gives master-clock ticks (machine.toml ticks_per_mct, 12 per MCT), rounded to whole MCT after
     scaling so that time stays exact.
     """
 
@@ -54,6 +54,7 @@ class Costs:
                 raise KeyError(f"unknown cost {key}")
             self.mct[(sec, name)] = int(val)
         self.job_scale = job_scale
+        self.ticks_per_mct = machine_constants()["clock"]["ticks_per_mct"]
         if job_scale != 1.0:
             for (s, k), v in list(self.mct.items()):
                 if s == "jobs":
@@ -64,4 +65,4 @@ class Costs:
         return self.mct[(section, name)]
 
     def ticks(self, section: str, name: str) -> int:
-        return self.mct[(section, name)] * 12
+        return self.mct[(section, name)] * self.ticks_per_mct

@@ -30,12 +30,12 @@ class Wake:
     """A minimal SimPy event: what ``env.timeout(d, value)`` with one callback is, without Timeout's
     checks.  ``value`` is handed to the callback as ``event._value``."""
 
-    __slots__ = ("callbacks", "_value", "_ok")
+    __slots__ = ("callbacks", "_value")
+    _ok = True              # SimPy's step reads it after the callbacks: a Wake never fails
 
     def __init__(self, value, callback):
         self.callbacks = [callback]
         self._value = value
-        self._ok = True
 
 
 def pusher(env):
