@@ -1,4 +1,4 @@
-"""What flight-program code yields to the processor.
+"""What flight-program code yields to the processor: the one definition of the operation codes.
 
 Job, task and interrupt code are Python generators.  Each ``yield`` hands the processor one
 operation; the machine carries it out and resumes the generator when it is done.  Operations are
@@ -18,9 +18,12 @@ small tuples so that the hot path stays cheap:
   jask (interruptible, ahead of every job), as the DAP does after PAXIS's set-up.
 """
 
-W, CHK, INH, REL, PRIO, END, SLEEP, DELAY, JASK = range(9)
+from .clock import TICKS_PER_MCT
 
-TICKS_PER_MCT = 12
+__all__ = ["W", "CHK", "INH", "REL", "PRIO", "END", "SLEEP", "DELAY", "JASK", "CHK_OP", "INH_OP", "REL_OP",
+           "END_OP", "JASK_OP", "work", "prio", "sleep", "vardelay", "fixdelay"]
+
+W, CHK, INH, REL, PRIO, END, SLEEP, DELAY, JASK = range(9)
 
 CHK_OP = (CHK,)
 INH_OP = (INH,)
@@ -35,16 +38,20 @@ def work(mct: int, gran_mct: int = 0) -> tuple:
 
 
 def prio(nn: int) -> tuple:
+    """PRIOCHNG to PRIOnn (``nn`` the octal number, e.g. ``0o21``)."""
     return (PRIO, nn)
 
 
 def sleep(key) -> tuple:
+    """JOBSLEEP until a JOBWAKE with the same ``key``."""
     return (SLEEP, key)
 
 
 def vardelay(cs: int) -> tuple:
+    """VARDELAY: end this task here; the rest of its generator runs ``cs`` centiseconds later."""
     return (DELAY, cs, False)
 
 
 def fixdelay(cs: int) -> tuple:
+    """FIXDELAY: as VARDELAY, at FIXDELAY's cost."""
     return (DELAY, cs, True)
