@@ -24,7 +24,7 @@ class Activity:
     """Something that can hold the processor: its generator and the state of its current work."""
 
     __slots__ = ("kind", "name", "gen", "remaining", "check_every", "done", "p_start", "overhead",
-                 "inhint", "level", "id", "vector", "no_check_at")
+                 "inhint", "level", "id", "vector", "no_check_at", "used")
 
     def __init__(self, kind: str, name: str, gen, level: int):
         self.kind = kind            # 'RUPT', 'JASK', 'JOB', 'IDLE'
@@ -40,6 +40,7 @@ class Activity:
         self.id = -1
         self.vector = None          # interrupt vector (RUPT, JASK)
         self.no_check_at = -1       # a check point at done == no_check_at is not taken (just resumed there)
+        self.used = 0               # processor ticks not yet spent in the CPU ledger (executive.accounting)
 
 
 class Job(Activity):

@@ -187,6 +187,7 @@ class Executive:
         if j.kind != "JOB":
             raise ValueError("ENDOFJOB outside a job")
         self.trace.emit(self.env._now, "job_end", j.name, j.id)
+        self._spend(j)
         self.sets[0] = None
         self._free_vac(j)
         k = self._ejscan(-1)

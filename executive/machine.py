@@ -8,7 +8,8 @@ in its own module and each naming the listing routines it models:
 - ``executive.executive``: core sets, VACs, NEWJOB, NOVAC/FINDVAC, CHANJOB, PRIOCHNG, ENDOFJOB,
   JOBSLEEP/JOBWAKE, DUMMYJOB;
 - ``executive.waitlist``: WAITLIST/TWIDDLE/VARDELAY/FIXDELAY/LONGCALL, T3RUPT, TASKOVER;
-- ``executive.restart``: ALARM, POODOO, BAILOUT -> ENEMA -> GOPROG3 and the restart groups.
+- ``executive.restart``: ALARM, POODOO, BAILOUT -> ENEMA -> GOPROG3 and the restart groups;
+- ``executive.accounting``: the CPU ledger (processor time per activity and window).
 
 They are parts of one object, not separate objects, because ENEMA resets every one of them and the
 dispatcher reads NEWJOB and the interrupt horizon on every event: an attribute hop per access would
@@ -22,6 +23,7 @@ from __future__ import annotations
 import simpy
 
 from . import heap
+from .accounting import Accounting
 from .activities import Activity, Job, PhaseEntry, PhaseItem, Restart, Task
 from .data_tables import Costs, machine_constants
 from .executive import Executive
@@ -33,7 +35,7 @@ from .waitlist import Waitlist
 __all__ = ["Machine", "NEVER", "Activity", "Job", "Task", "Restart", "PhaseEntry", "PhaseItem"]
 
 
-class Machine(Processor, Executive, Waitlist, Restarts):
+class Machine(Processor, Executive, Waitlist, Restarts, Accounting):
     """One LGC: processor, interrupts, Executive, Waitlist, alarms and restart, on a SimPy clock.
 
     ``tloss`` is the stolen-time model (``executive.stealing``: anything with ``P``, ``finish`` and
@@ -101,6 +103,7 @@ class Machine(Processor, Executive, Waitlist, Restarts):
         self._ids = 0
         self._tids = 0
         self.idle_ticks = 0
+        self._init_accounting()
         self._hold_last = None
         self.halted = False
         self._last_p = 0

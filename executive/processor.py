@@ -65,6 +65,7 @@ class Processor:
             if overhead:
                 take = dp if dp < overhead else overhead
                 a.overhead = overhead - take
+                self.exec_ticks += take
                 dp -= take
             if dp:
                 if a is self.idle:
@@ -72,6 +73,7 @@ class Processor:
                 else:
                     a.remaining -= dp
                     a.done += dp
+                    a.used += dp
 
     def _begin(self, a: Activity) -> None:
         now = self.env._now
@@ -256,6 +258,9 @@ class Processor:
                             self._hold_last = label
                         tr.emit(t_end, "rupt_end", v, v)
                     self._fold_t = t_end
+                    key = (1, "RUPT:" + v)
+                    ledger = self._ledger
+                    ledger[key] = ledger.get(key, 0) + fn
                     return
             r = Activity("RUPT", "RUPT:" + v, None, 1)
             r.remaining = fn
@@ -270,6 +275,7 @@ class Processor:
 
     def _rupt_end(self) -> None:
         r = self.rupt
+        self._spend(r)
         self.rupt = None
         if self._detail:
             self.trace.emit(self.env._now, "rupt_end", r.vector, r.vector)
@@ -278,6 +284,7 @@ class Processor:
     def _to_jask(self, a: Activity) -> None:
         if a is not self.rupt:
             raise ValueError("JASK outside an interrupt")
+        self._spend(a)
         a.kind = "JASK"
         a.level = 2
         a.name = "JASK:" + a.vector
@@ -290,6 +297,7 @@ class Processor:
     def _jask_end(self) -> None:
         if self._detail:
             self.trace.emit(self.env._now, "jask_end", self.jask.vector, self.jask.vector)
+        self._spend(self.jask)
         self.jask = None
         self._begin(self._top())
 
@@ -339,6 +347,7 @@ class Processor:
     def finish(self) -> dict:
         """Stop: account the processor time and emit the totals (busy + idle + stolen = elapsed)."""
         self._charge()
+        self._close_window()
         now = self.env._now
         p = self._P(now)
         stolen = now - p

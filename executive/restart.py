@@ -82,6 +82,7 @@ class Restarts:
         self.restarts += 1
         now = self.env._now
         tr = self.trace
+        self._spend_all()
         for j in self.sets:
             if j is not None:
                 tr.emit(now, "flush", j.name, j.id)

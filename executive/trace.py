@@ -95,6 +95,11 @@ _K = [
     Kind("crew", ("what",), True, "a crew input from the scenario's event script"),
     Kind("touchdown", ("vz_mps", "vh_mps", "tilt_deg"), True, "a footpad reached the surface"),
     Kind("dap_bailout", (), True, "T5RUPT found the DAP still running"),
+    Kind("cpu", ("level", "ticks", "window_start", "window_end"), True,
+         "the CPU ledger of one accounting window (executive.accounting): activity `name` (a job, "
+         "'TASK:<task>', 'RUPT:<vector>', 'JASK:T5', 'EXEC' for Executive overhead, 'DUMMYJOB', 'STOLEN') "
+         "at level 0 stolen, 1 interrupt, 2 jask, 3 job, 4 idle had `ticks` of the window "
+         "[window_start, window_end); a window's records add up to its length"),
     # --- end of run ------------------------------------------------------------------------------
     Kind("account", ("busy", "idle", "stolen", "elapsed"), True,
          "processor-time totals in ticks at the end of the run: busy + idle + stolen = elapsed"),

@@ -114,6 +114,7 @@ class Waitlist:
             if self._detail:
                 self.trace.emit(self.env._now, "task_run", t.name, t.id, t.due)
             if self.rupt is not None:
+                self._spend(self.rupt)
                 self.rupt.name = "TASK:" + t.name
             gen = t.gen if t.gen is not None else t.fn(self, t, *t.args)
             try:
@@ -131,6 +132,7 @@ class Waitlist:
             if self._detail:
                 self.trace.emit(self.env._now, "task_end", t.name, t.id)
             if self.rupt is not None:
+                self._spend(self.rupt)
                 self.rupt.name = "RUPT:T3"
             if ruptagn:
                 yield (W, c["TASKOVER_NEXT"], 0)

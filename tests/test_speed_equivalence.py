@@ -1,6 +1,11 @@
 """Speed optimisations must not change behaviour: summaries and full detail traces stay byte-identical
 to the fixtures recorded before optimising (tests/fixtures/speed).
 
+History of regenerations (each with the reason, and what was shown to stay the same):
+- issue 12 (the CPU ledger): ``cpu`` records added at the end of every accounting window; the trace
+  without them (``schedule_sha256``) equals the previous fixtures' ``trace_sha256`` for every case,
+  and the summaries are unchanged.
+
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
 """
@@ -11,6 +16,9 @@ import json
 from pathlib import Path
 
 FIXTURES = Path(__file__).parent / "fixtures" / "speed"
+LEDGER_KINDS = frozenset({"cpu"})
+"""Record kinds that report on the schedule without being part of it (the CPU ledger): the digest
+``schedule_sha256`` leaves them out, so adding a report kind can be shown to move nothing else."""
 
 CASES = {
     "hold_rod_const10": dict(scenario="attitude-hold-rod", tloss=10),
@@ -33,14 +41,18 @@ def observe(name: str) -> dict:
     tr = Trace(detail=True)
     on = json.dumps(runner.run(cfg, tr), sort_keys=True)
     h = hashlib.sha256()
+    schedule = hashlib.sha256()
     for r in tr.records:
         h.update(repr(r).encode())
         h.update(b"\n")
+        if r[1] not in LEDGER_KINDS:
+            schedule.update(repr(r).encode())
+            schedule.update(b"\n")
     kinds: dict[str, int] = {}
     for r in tr.records:
         kinds[r[1]] = kinds.get(r[1], 0) + 1
     return {"summary_off": off, "summary_on": on, "trace_records": len(tr.records),
-            "trace_sha256": h.hexdigest(), "trace_kinds": dict(sorted(kinds.items())),
+            "trace_sha256": h.hexdigest(), "schedule_sha256": schedule.hexdigest(), "trace_kinds": dict(sorted(kinds.items())),
             "trace_head": [repr(r) for r in tr.records[:40]],
             "trace_tail": [repr(r) for r in tr.records[-20:]]}
 
@@ -59,6 +71,7 @@ def test_byte_identical(name):
     assert got["trace_kinds"] == want["trace_kinds"]
     assert got["trace_head"] == want["trace_head"]
     assert got["trace_tail"] == want["trace_tail"]
+    assert got["schedule_sha256"] == want["schedule_sha256"]
     assert got["trace_sha256"] == want["trace_sha256"]
 
 
