@@ -31,6 +31,7 @@ class Accounting:
 
     def _init_accounting(self) -> None:
         self._ledger: dict[tuple[int, str], int] = {}
+        self._folded: dict[str, int] = {}       # ticks of cost-only interrupts accounted in one step, by vector
         self.exec_ticks = 0                 # Executive overhead, all run
         self._window_start = 0
         self._window_p = 0                  # P(t) at the window's start
@@ -73,9 +74,13 @@ class Accounting:
     def _close_window(self) -> None:
         """Write the window's ledger as ``cpu`` records and start the next window."""
         self._spend_all()
+        ledger = self._ledger
+        for vector, ticks in self._folded.items():
+            key = (1, "RUPT:" + vector)
+            ledger[key] = ledger.get(key, 0) + ticks
+        self._folded = {}
         now = self.env._now
         p = self._P(now)
-        ledger = self._ledger
         start = self._window_start
         rows = [(0, "STOLEN", (now - start) - (p - self._window_p)),
                 (3, "EXEC", self.exec_ticks - self._window_exec),

@@ -258,9 +258,8 @@ class Processor:
                             self._hold_last = label
                         tr.emit(t_end, "rupt_end", v, v)
                     self._fold_t = t_end
-                    key = (1, "RUPT:" + v)
-                    ledger = self._ledger
-                    ledger[key] = ledger.get(key, 0) + fn
+                    folded = self._folded
+                    folded[v] = folded.get(v, 0) + fn
                     return
             r = Activity("RUPT", "RUPT:" + v, None, 1)
             r.remaining = fn
