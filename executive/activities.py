@@ -46,9 +46,9 @@ class Activity:
 class Job(Activity):
     """A job in a core set: priority word, VAC, sleep state."""
 
-    __slots__ = ("prio", "word", "vac", "asleep", "wake_key", "entry", "created")
+    __slots__ = ("prio", "word", "vac", "asleep", "wake_key", "entry")
 
-    def __init__(self, jid: int, name: str, prio: int, word: int, vac: int, entry: str, now: int):
+    def __init__(self, jid: int, name: str, prio: int, word: int, vac: int, entry: str):
         super().__init__("JOB", name, None, 3)
         self.id = jid
         self.prio = prio
@@ -57,7 +57,6 @@ class Job(Activity):
         self.asleep = False
         self.wake_key = None
         self.entry = entry
-        self.created = now
 
 
 class Task:

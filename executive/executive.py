@@ -48,7 +48,7 @@ class Executive:
         low9 = self.vac_low9[vac - 1] if vac else self.novac_low9
         word = (prio << self.prio_shift) | low9
         self._ids += 1
-        job = Job(self._ids, name, prio, word, vac, entry or name, self.env._now)
+        job = Job(self._ids, name, prio, word, vac, entry or name)
         fn = fn or self.entries[entry or name]
         job.gen = fn(self, job, *args)
         self.sets[i] = job

@@ -106,7 +106,6 @@ class Machine(Processor, Executive, Waitlist, Restarts, Accounting):
         self._init_accounting()
         self._hold_last = None
         self.halted = False
-        self._last_p = 0
         # the next tick at which a known interrupt request arrives (periodic counters, TIME3): a
         # job's end-of-work wake-up beyond it need not be queued, since that request will reschedule
         self._pnext: dict[str, int] = {}
