@@ -23,7 +23,8 @@ navigated and the PIPAs zeroed, P64 having just ended):
                                         incr_cntthrot(e)                                  (then V06N60)
   t0 + T_CDUW + 1 + (T_ROD - T_CDUW)   ROD job: RODCOMP again (clicks, rodcompa, equations, throttle)
 
-Luminary 131 (no P66HZ): the HZ steps are skipped and the crew holds attitude (attitude hold).
+Luminary 131 (no P66HZ): the HZ steps are skipped and the crew holds attitude (attitude hold: the
+revision's capability crew_holds_attitude, applied by guidance/initial.py).
 ``run_p66`` returns the touchdown record and a trace; it is also the harness of the closed-loop tests.
 """
 from __future__ import annotations
@@ -32,13 +33,15 @@ import random
 from dataclasses import dataclass, field
 
 from .erasable import Erasable
+from .initial import flight_state
 from .padload import load_pad
-from .servicer import piparead, average_g, lr_update, copycycl, init_state
+from .servicer import piparead, average_g, lr_update, copycycl
 from .p66 import (startp66, strtp66a, lateness_ok, omit_pass, p66hz_command, p66hz_limit, p66a_cduwhz,
-                  rodcomp_clicks, rodcompa, rodcomp_equations, incr_cntthrot, n60)
+                  rodcomp_clicks, rodcompa, rodcomp_equations, incr_cntthrot)
 from .throttle import throttle
-from .findcduw import initcduw
 from .plant.lm import LM
+
+__all__ = ["run_p66", "RunResult", "cs", "DAP_PHASE", "T_NAV", "T_P66", "T_CDUW", "T_ROD", "T_EQ"]
 
 DAP_PHASE = 0.07   # s, READACCS nudges TIME5 so a PAXIS rupt follows ~70 ms later (SERVICER p.853)
 T_NAV = 0.20       # s, SERVICER navigation done (estimated)
@@ -75,14 +78,7 @@ def run_p66(init: dict | None = None, revision: str = "LM131R1", pad=None, plant
     pad = pad if pad is not None else load_pad(revision)
     rng = random.Random(seed)
     lm = LM(init, plant_params, rng)
-    e = Erasable()
-    init_state(e, pad, lm.r, lm.v, lm.mass, 0, lm.land, lm.wm)
-    initcduw(e)
-    e.UNFC2 = (pad.GHZ, 0.0, 0.0) if not init or "unfc2" not in init else tuple(init["unfc2"])
-    e.XOVINFLG = False
-    lm.zero_pipas()
-    if lm.crew["attitude_hold"] is False and not pad.HAS_P66HZ:
-        lm.crew["attitude_hold"] = True
+    e = flight_state(pad, lm, unfc2=None if not init or "unfc2" not in init else init["unfc2"])
     clicks = sorted(rod_clicks)
     crew = sorted(crew_events, key=lambda x: x[0])
     tr = {k: [] for k in ("t", "h", "vz", "vh", "vdown", "vy", "tilt", "thrust", "vdgvert", "hdotdisp",

@@ -38,7 +38,7 @@ def oscillation(thrust_N: float, vh0: float = 0.3, t_max: float = 100.0, plant_p
     periods = [halfs[i] + halfs[i + 1] for i in range(len(halfs) - 1)]
     ratios = [peaks[i + 2] / peaks[i] for i in range(len(peaks) - 2) if peaks[i] > 1e-3]
     g = 1.62
-    m0 = r.lm.p["MASS0"]
+    m0 = r.lm.default_mass_kg
     out = {"periods": periods, "peaks": peaks, "max_tilt_deg": max(tr["tilt"]) if tr["tilt"] else 0.0,
            "k_start": thrust_N / m0 / g, "n_crossings": len(zc)}
     out["period_s"] = sum(periods[:4]) / len(periods[:4]) if periods else None

@@ -65,10 +65,15 @@ def stoprate(e) -> None:
     e.DELEROR = (0.0, 0.0, 0.0)
 
 
+def cntthrot(e):
+    """CNTTHROT's contents as a number (ones' complement: a stored -0 is the Python value -0.0, so that
+    ``value <= 0`` holds for it as for BZMF)."""
+    return -0.0 if e.CNTTHROT_NEG0 else e.CNTTHROT
+
+
 def rstcthrt(e, pad) -> int:
-    """RSTCTHRT (LLGE p.822): CNTTHROT := -TOOFEW, returning the previous contents (ones' complement:
-    a stored -0 is returned as the Python value -0.0 so that ``old <= 0`` holds, as for BZMF)."""
-    old = -0.0 if e.CNTTHROT_NEG0 else e.CNTTHROT
+    """RSTCTHRT (LLGE p.822): CNTTHROT := -TOOFEW, returning the previous contents (see ``cntthrot``)."""
+    old = cntthrot(e)
     e.CNTTHROT = -int(pad.TOOFEW)
     e.CNTTHROT_NEG0 = e.CNTTHROT == 0  # CS TOOFEW of 0 gives -0
     return old

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from executive import ops
 
+__all__ = ["dispex66", "reflash", "regodsp", "dspmmjob", "register"]
+
 
 def dispex66(m, job, fp):
     """DISPEXIT+3 -> VERTDISP -> REFLASH V06N60, then sleep until replaced (or crew response)."""
@@ -28,23 +30,22 @@ def reflash(m, job, fp, noun: str, on_proceed, cost: str | None = None):
     """REFLASH ``noun`` (MAKEPLAY: PRIOCHNG PRIO33), wake the previous flashing display job into
     ENDOFJOB (XCHTOEND), VACRLEAS where the revision has it, sleep holding the core set until the next
     display replaces this one or the crew's PROCEED (then ``on_proceed(fp)``), then ENDOFJOB.
-    The sleep address is ("V06N60", job id) for every flashing display (tasks/crew.py wakes it)."""
+    The sleep address is fp.flashing's (tasks/flashing.py) for every flashing display (tasks/crew.py
+    wakes it on PROCEED)."""
     yield ops.prio(0o33)                       # MAKEPLAY: PRIOCHNG PRIO33
     yield m.w("jobs", cost or noun)
     m.trace.emit(m.env.now, "display", job.name, job.id, noun)
-    old = fp.display_job
+    flashing = fp.flashing
+    old = flashing.job_id
     if old is not None:
-        yield from m.jobwake(("V06N60", old))   # XCHTOEND: the old display job ends when next dispatched
+        yield from m.jobwake(flashing.key(old))  # XCHTOEND: the old display job ends when next dispatched
         yield ops.REL_OP
     if fp.feat["vacrleas"]:
         m.vacrleas(job)                         # VACRLEAS (173 on): the VAC goes back before sleeping
-    fp.display_job = job.id
-    yield ops.sleep(("V06N60", job.id))
+    yield ops.sleep(flashing.show(job.id))
     # woken: either replaced by the next REFLASH (XCHTOEND -> ENDOFJOB) or a crew PROCEED
-    if fp.proceed_pending and fp.display_job == job.id:
-        fp.proceed_pending = False
+    if flashing.answered(job.id):
         on_proceed(fp)
-        fp.display_job = None
     yield ops.END_OP
 
 
@@ -53,10 +54,9 @@ def regodsp(m, job, fp, noun: str, cost: str | None = None):
     asleep is sent to ENDOFJOB as by REFLASH; then this job ends."""
     yield m.w("jobs", cost or noun)
     m.trace.emit(m.env.now, "display", job.name, job.id, noun)
-    old = fp.display_job
+    old = fp.flashing.take_over()
     if old is not None:
-        fp.display_job = None
-        yield from m.jobwake(("V06N60", old))
+        yield from m.jobwake(old)
         yield ops.REL_OP
     yield ops.END_OP
 

@@ -9,17 +9,26 @@ runs and what it costs (executive/data/costs.toml [jobs] P64_*).  The P64 state 
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from guidance.findcduw import findcduw
+from executive import ops
+from executive.clock import ticks_to_seconds
+from guidance.findcduw import dcmcl, findcduw, nb2cdusp
+from guidance.plant.lm import LM
 from guidance.throttle import throttle
-from guidance.p64 import P64CEED, p64_pass as guidance_pass
+from guidance.p64 import P64CEED, P64Erasable, P64Options, apply_config, load_program as p64_program
+from guidance.p64 import p64_pass as guidance_pass
+from guidance.p64.approach import (erected_frame, frame_azimuth, measured_acceleration, place_in_frame,
+                                   site_at_start)
 from guidance.p64.core import RootFailure
 
 from .displays import reflash, regodsp
+
+__all__ = ["P64Machine", "p64_pass", "high_gate", "HIGH_GATE", "ALARM_01406"]
 
 ALARM_01406 = 0o1406       # ROOTPSRS bad return in TTF/8CL (WHATALM, P63/P64)
 
@@ -74,10 +83,8 @@ def p64_pass(m, job, fp):
         # TTF/8CL: ROOTPSRS gave up (8 iterations) -> WHATALM in P63/P64: alarm 01406 and RATESTOP
         # (p64_guidance.md 2.1).  [inference] the pass then ends without new commands (UNFC2, the
         # throttle and the window command keep the last pass's values; TTF keeps the last good value)
-        fp.sync()
-        fp.lm.dap_stoprate()
+        fp.vehicle.dap_stoprate()
         yield from m.alarm(ALARM_01406)
-        from executive import ops
         yield ops.END_OP
         return False
     if out.action == "STARTP66":
@@ -100,36 +107,32 @@ def p64_pass(m, job, fp):
                  int(out.display.get("TREDES", 0)), out.gain)
     # THROTTLE (P63/P64 entry): present thrust from ABDELV (pulses of 1 cm/s over the 2-s PIPA interval)
     yield m.w("jobs", "P64_THROTTLE")
-    ameas = e.ABDELV * 0.01 / max(e.PGUIDE / 100.0, 1e-3)
-    pulses, fc = throttle(e, pad, m.time_cs(), ameas, p66=False)
-    fp.sync()
-    fp.lm.thrust_pulses(pulses)
+    vehicle = fp.vehicle
+    pulses, fc = throttle(e, pad, m.time_cs(), measured_acceleration(e.ABDELV, e.PGUIDE), p66=False)
+    vehicle.thrust_pulses(pulses)
     # its own kind: "throttle" stays P66's (CNTTHROT counts, metrics p66.throttlings, rule 01466)
-    m.trace.emit(m.env.now, "p64_throttle", job.name, job.id, 100.0 * fc / fp.lm.p["F_NOM"], pulses)
+    m.trace.emit(m.env.now, "p64_throttle", job.name, job.id, vehicle.thrust_percent(fc), pulses)
     # FINDCDUW -2: thrust and window commands to the DAP
-    lm = fp.lm
-    auto = not lm.crew["attitude_hold"]
+    auto = not vehicle.crew["attitude_hold"]
     yield m.w("jobs", "P64_FINDCDUW" if auto else "FINDCDUW_NOATT", interp=True)
-    fp.sync()
-    res = findcduw(e, pad, e.UNFC2, lm.cdus(), lm.cdud(), pngcs_auto=auto, engine_on=True)
+    res = findcduw(e, pad, e.UNFC2, vehicle.cdus(), vehicle.cdud(), pngcs_auto=auto, engine_on=True)
     if not res.stoprate and auto:
-        lm.dap_load(res)
+        vehicle.dap_load(res)
         m.trace.emit(m.env.now, "attitude", job.name, job.id)
-    pm.rows.append((m.env.now / m.TPS, -float(out.ttf), math.degrees(res.cphi[0]) if res.cphi else None))
+    pm.rows.append((ticks_to_seconds(m.env.now), -float(out.ttf),
+                    math.degrees(res.cphi[0]) if res.cphi else None))
     # Memo 194 yaw: the DAP's CDUXD now (after the load: the ramp starts from it) and this pass's
     # commanded OGA (CPHI, reached 2 s later unless limited); the guidance-frame azimuth
     # atan2(ZG_y, ZG_z) in SM (+ right) and its increment since the previous P64 pass
-    zg = st.cg[2]
-    psi = math.atan2(float(zg[1]), float(zg[2]))
+    psi = frame_azimuth(st.cg)
     dpsi = None if pm.psi_prev is None else 1000.0 * (psi - pm.psi_prev)
     pm.psi_prev = psi
-    m.trace.emit(m.env.now, "p64_yaw", job.name, job.id, math.degrees(lm.cdud()[0]),
+    m.trace.emit(m.env.now, "p64_yaw", job.name, job.id, math.degrees(vehicle.cdud()[0]),
                  math.degrees(res.cphi[0]) if res.cphi else None, 1000.0 * psi, dpsi)
     for code in res.alarms:
         yield from m.alarm(code)
     # P64DISPS: V06N64 flashing (REFLASH) until PROCEED or TREDES = 0, then static (REGODSP)
     if fp.flundisp:
-        from executive import ops
         yield ops.END_OP
         return False
     if out.display.get("flashing"):
@@ -149,7 +152,7 @@ def _handover(m, job, fp) -> None:
     e.WCHPHASE = e.WCHPHOLD = 2
     e.XOVINFLG = False
     pm.handed_over = True
-    pm.handover_t_s = m.env.now / m.TPS
+    pm.handover_t_s = ticks_to_seconds(m.env.now)
     m.trace.emit(m.env.now, "p64_handover", job.name, job.id, pm.passes)
 
 
@@ -161,43 +164,27 @@ HIGH_GATE = {"alt_m": 2200.0, "range_m": 7900.0, "hdot_mps": -45.0, "vdown_mps":
              "frame_rot_mrad": 4.0, "mass_kg": 8500.0, "tgo_guess_s": 150.0, "t_ref_s": 180.0}
 
 
-def high_gate(p64cfg: dict, rng, params: dict | None = None):
-    """(LM, P64Machine) at high gate: as guidance.p64.driver.run_p64 -- the site rotated back by
-    OMEGA t_ref (XP through the site at about touchdown), guidance frame erected with GAINAPPR 0 and
-    turned frame_rot about XG (M194 source 1), the LM placed in that frame, already in P64 (MODREG 64,
-    RUPT10 on, REDFLAG clear), attitude and thrust those of the first pass's commands."""
-    import copy
-    from guidance.findcduw import dcmcl, nb2cdusp
-    from guidance.plant.lm import LM
-    from guidance.p64 import P64Erasable, P64Options, apply_config, load_program as p64_program
-    from guidance.p64.fixedpoint import truncate_toward_zero
-
+def high_gate(p64cfg: dict, rng, program: str, params: dict | None = None):
+    """(LM, P64Machine) at high gate on revision ``program``'s P64 data: as guidance.p64.driver.run_p64 --
+    the site rotated back by OMEGA t_ref (XP through the site at about touchdown), guidance frame erected
+    with GAINAPPR 0 and turned frame_rot about XG (M194 source 1), the LM placed in that frame, already in
+    P64 (MODREG 64, RUPT10 on, REDFLAG clear), attitude and thrust those of the first pass's commands.
+    ValueError when ``program`` has no P64 data."""
     hg = dict(HIGH_GATE)
     hg.update({k: v for k, v in p64cfg.items() if k in HIGH_GATE})
     probe = LM({}, params)
     wm = np.array(probe.wm)
-    st = P64Erasable(prog=p64_program(p64cfg.get("program", "LUMINARY178")),
+    st = P64Erasable(prog=p64_program(program),
                      opts=P64Options(config=p64cfg.get("config", "B"), fix=p64cfg.get("fix", False),
                                      quant_mode=p64cfg.get("quant_mode", "m194")))
     apply_config(st)
     st.wm = wm
-    land0 = np.array([probe.rm, 0.0, 0.0])
-    ang = -np.linalg.norm(wm) * hg["t_ref_s"]
-    k = wm / np.linalg.norm(wm)
-    land_t0 = (land0 * math.cos(ang) + np.cross(k, land0) * math.sin(ang)
-               + k * np.dot(k, land0) * (1 - math.cos(ang)))
-    st.land = np.array([truncate_toward_zero(x, 0.125) for x in land_t0])
+    st.land = site_at_start(wm, probe.rm, hg["t_ref_s"])
     st.land_true = st.land.copy()
     st.land_abs = float(np.linalg.norm(st.land))
-    xg = st.land / st.land_abs
-    zg0 = np.array([0.0, 0.0, 1.0]) - xg[2] * xg
-    zg0 /= np.linalg.norm(zg0)
-    yg0 = np.cross(zg0, xg)
-    a = hg["frame_rot_mrad"] / 1000.0
-    zg, yg = math.cos(a) * zg0 + math.sin(a) * yg0, -math.sin(a) * zg0 + math.cos(a) * yg0
-    st.cg = np.vstack([xg, yg, zg])
-    r = st.land + st.cg.T @ np.array([hg["alt_m"], 0.0, -hg["range_m"]])
-    v = st.cg.T @ np.array([hg["hdot_mps"], hg["vy_mps"], hg["vdown_mps"]]) + np.cross(wm, r)
+    st.cg = erected_frame(st.land, hg["frame_rot_mrad"] / 1000.0)
+    r, v = place_in_frame(st.land, st.cg, wm, (hg["alt_m"], 0.0, -hg["range_m"]),
+                          (hg["hdot_mps"], hg["vy_mps"], hg["vdown_mps"]))
     st.wchphase = st.wchphold = 1
     st.flpass0 = 1
     st.mode = 64

@@ -9,9 +9,14 @@ from __future__ import annotations
 
 from executive import ops
 from guidance import p66 as g
+from guidance.throttle import throttle
+from tasks.phases import phase_3_guidance, phase_5_3
 
-from .program import phase_5_3, phase_3_guidance
 from .displays import dispex66
+from .p64 import p64_pass as p64_machine_pass
+
+__all__ = ["lunland", "guildenstern", "p66_pass", "rodcomp", "rodjob", "guidrestart", "register",
+           "ALARM_01466"]
 
 ALARM_01466 = 0o1466
 
@@ -29,22 +34,19 @@ def guildenstern(m, job, fp):
     otherwise the automatic entry at the end of P64 (STARTP66), as every scenario here starts."""
     e, pad = fp.e, fp.pad
     if fp.p64 is not None and fp.p64.active:           # P64 (jobs/p64.py) until its STARTP66
-        from .p64 import p64_pass as p64_machine_pass
         if not (yield from p64_machine_pass(m, job, fp)):
             return
     if e.MODREG != 66:
         yield m.w("jobs", "STARTP66", interp=True)
         g.startp66(e, pad)
-        fp.sync()
-        fp.lm.dap_stoprate()
+        fp.vehicle.dap_stoprate()
         # NEWMODEX 66: the major-mode display job (NOVAC PRIO30)
         yield from m.novac(0o30, "DSPMMJOB")
         yield ops.REL_OP
     elif not e.RODFLAG:
         yield m.w("jobs", "STRTP66A", interp=True)
         g.strtp66a(e, pad)
-        fp.sync()
-        fp.lm.dap_stoprate()      # STOPRATE: the DAP's copy of the increments and rates
+        fp.vehicle.dap_stoprate()      # STOPRATE: the DAP's copy of the increments and rates
     yield from p66_pass(m, job, fp)
 
 
@@ -59,15 +61,14 @@ def p66_pass(m, job, fp):
     m.trace.emit(m.env.now, "p66_test", job.name, job.id, elapsed, ok)
     if not ok:
         # CLEAR RODFLAG; RSTCTHRT; OMITWALM (ALARM 01466) if the old count <= 0; DISPEX66
-        old = -0.0 if e.CNTTHROT_NEG0 else e.CNTTHROT
+        old = g.cntthrot(e)
         code = g.omit_pass(e, pad)
         m.trace.emit(m.env.now, "omission", job.name, job.id, old, code is not None)
         yield m.w("jobs", "OMISSION")
         if code is not None:
             yield from m.alarm(code)
             if pad.OMITWALM_STOPRATE:
-                fp.sync()
-                fp.lm.dap_stoprate()
+                fp.vehicle.dap_stoprate()
         yield from dispex66(m, job, fp)
         return
     if pad.HAS_P66HZ:
@@ -77,19 +78,16 @@ def p66_pass(m, job, fp):
             yield ops.prio(0o21)
         yield m.w("jobs", "P66HZ_LIMIT", interp=True)
         mpac = g.p66hz_limit(e, pad, mpac)
-        fp.sync()
-        lm = fp.lm
-        crew = lm.crew
-        auto = not crew["attitude_hold"]
+        vehicle = fp.vehicle
+        auto = not vehicle.crew["attitude_hold"]
         yield m.w("jobs", "FINDCDUW" if auto else "FINDCDUW_NOATT", interp=True)
-        fp.sync()
-        out = g.p66a_cduwhz(e, pad, mpac, lm.cdus(), lm.cdud(), engine_arm=crew["engine_arm"],
+        out = g.p66a_cduwhz(e, pad, mpac, vehicle.cdus(), vehicle.cdud(), engine_arm=vehicle.crew["engine_arm"],
                             pngcs_auto=auto, engine_on=True)
         if out["dapidler"]:
             fp.t5adr = "DAPIDLER"
-            lm.dap_idle(True)
+            vehicle.dap_idle(True)
         elif out["cmd"] is not None and auto:
-            lm.dap_load(out["cmd"])
+            vehicle.dap_load(out["cmd"])
             m.trace.emit(m.env.now, "attitude", job.name, job.id)
         for code in out["alarms"]:
             yield from m.alarm(code)
@@ -102,26 +100,23 @@ def p66_pass(m, job, fp):
 def rodcomp(m, job, fp):
     """RODCOMP (LLGE p.811-814): PRIOCHNG 23, INHINT, clicks, RODCOMPA, INTPRET, the ROD equations,
     THROTTLE+3, INCR CNTTHROT, DISPEXIT+3."""
-    e, pad = fp.e, fp.pad
+    e, pad, vehicle = fp.e, fp.pad, fp.vehicle
     m.trace.emit(m.env.now, "rodcomp", job.name, job.id, "enter")
     if fp.feat["prio23"]:
         yield ops.prio(0o23)
     yield ops.INH_OP
     yield m.w("jobs", "RODCOMP_CLICKS")
-    fp.sync()
-    g.rodcomp_clicks(e, pad, fp.lm.crew["auto_throttle"])
+    g.rodcomp_clicks(e, pad, vehicle.crew["auto_throttle"])
     yield m.w("jobs", "RODCOMPA")
-    mpac = g.rodcompa(e, pad, fp.pipa_counts(), m.time_cs(), omega_q=fp.lm.w[1])
+    mpac = g.rodcompa(e, pad, vehicle.pipa_counts(), m.time_cs(), omega_q=vehicle.body_rate_q())
     yield ops.REL_OP                          # INTPRET does a RELINT
     yield m.w("jobs", "RODCOMP_EQUATIONS", interp=True)
-    ameas = g.rodcomp_equations(e, pad, fp.cdus(), mpac)
+    ameas = g.rodcomp_equations(e, pad, vehicle.cdus(), mpac)
     m.trace.emit(m.env.now, "rodcomp", job.name, job.id, "throttle")
     yield m.w("jobs", "THROTTLE")
-    from guidance.throttle import throttle
     pulses, fc = throttle(e, pad, m.time_cs(), ameas, p66=True)
-    fp.sync()
-    fp.lm.thrust_pulses(pulses)
-    m.trace.emit(m.env.now, "throttle", job.name, job.id, 100.0 * fc / fp.lm.p["F_NOM"], pulses)
+    vehicle.thrust_pulses(pulses)
+    m.trace.emit(m.env.now, "throttle", job.name, job.id, vehicle.thrust_percent(fc), pulses)
     g.incr_cntthrot(e)
     yield from dispex66(m, job, fp)
 

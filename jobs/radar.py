@@ -7,6 +7,9 @@ samples, RDGIMS running 170 ms into the velocity read (spec 7.1).  The radar's s
 from __future__ import annotations
 
 from executive import ops
+from executive.clock import TICKS_PER_MS
+
+__all__ = ["lrhjob", "lrvjob", "rdgims", "register"]
 
 
 def _radar_wake(m, key):
@@ -21,7 +24,7 @@ def lrhjob(m, job, fp):
     """LRHJOB: start an altitude sample, sleep until RADARUPT (about 95 ms), store the reading."""
     yield m.w("jobs", "LRHJOB")
     key = ("LRH", job.id)
-    m.at(m.env.now + 95 * m.TPS // 1000, _radar_wake, m, key)
+    m.at(m.env.now + 95 * TICKS_PER_MS, _radar_wake, m, key)
     yield ops.sleep(key)
 
 
@@ -31,7 +34,7 @@ def lrvjob(m, job, fp):
     yield from m.waitlist(17, "RDGIMS")
     yield ops.REL_OP
     key = ("LRV", job.id)
-    m.at(m.env.now + 500 * m.TPS // 1000, _radar_wake, m, key)
+    m.at(m.env.now + 500 * TICKS_PER_MS, _radar_wake, m, key)
     yield ops.sleep(key)
 
 

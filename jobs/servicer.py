@@ -5,8 +5,11 @@ from __future__ import annotations
 
 from executive import ops
 from guidance import servicer as nav
+from tasks.phases import phase_5_servicer
 
-from .program import phase_5_servicer
+from .p66 import lunland
+
+__all__ = ["servicer", "register"]
 
 
 def servicer(m, job, fp):
@@ -20,8 +23,7 @@ def servicer(m, job, fp):
         # LROFF?/HLROFF came with LM131R1 (PCR 942); Luminary 131 has no HLROFF and reads the radar down to touchdown
         above = "HLROFF" not in pad or e.HCALC > pad.HLROFF
         yield m.w("jobs", "LR_ABOVE_HLROFF" if above else "LR_BELOW_HLROFF", interp=True)
-        fp.sync()
-        nav.lr_update(e, pad, fp.lm.radar())
+        nav.lr_update(e, pad, fp.vehicle.radar())
         # READV: the velocity read job (NOVAC PRIO32), SERVICER p.886
         yield from m.novac(0o32, "LRVJOB")
         yield ops.REL_OP
@@ -32,7 +34,6 @@ def servicer(m, job, fp):
     nav.copycycl(e, pad)
     yield ops.REL_OP
     yield m.w("jobs", "SERVOUT_TAIL", interp=True)
-    from .p66 import lunland
     yield from lunland(m, job, fp)
 
 

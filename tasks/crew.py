@@ -2,6 +2,8 @@
 flashing V06N60 (KEYRUPT1 -> CHARIN -> the display's second return: STOPFIRE)."""
 from __future__ import annotations
 
+__all__ = ["markrupt", "keyrupt", "register"]
+
 
 def markrupt(m, fp):
     """DESCBITS: one ROD click: RODCOUNT -1 (descend faster, channel 16 bit 7) or +1 (bit 6)."""
@@ -13,9 +15,9 @@ def markrupt(m, fp):
 def keyrupt(m, fp):
     """PROCEED while V06N60 flashes: wake the display job into STOPFIRE."""
     yield m.w("interrupts", "KEYRUPT")
-    if fp.display_job is not None:
-        fp.proceed_pending = True
-        yield from m.jobwake(("V06N60", fp.display_job))
+    key = fp.flashing.proceed()
+    if key is not None:
+        yield from m.jobwake(key)
 
 
 def register(m, fp) -> None:

@@ -10,15 +10,16 @@ from __future__ import annotations
 
 from executive import ops
 
+__all__ = ["t5rupt", "register"]
+
 
 def t5rupt(m, fp):
     if fp.t5adr == "PAXIS":
         yield m.w("interrupts", "T5_FRONT")
-        fp.sync()
-        fp.lm.dap_pass()
-        if fp.lm.touchdown is not None and not fp.touchdown_seen:
+        fp.vehicle.dap_pass()
+        td = fp.vehicle.touchdown
+        if td is not None and not fp.touchdown_seen:
             fp.touchdown_seen = True
-            td = fp.lm.touchdown
             m.trace.emit(m.env.now, "touchdown", "LM", td["vz_mps"], td["vh_mps"], td["tilt_deg"])
         yield ops.JASK_OP
         fp.dap_alt ^= 1
@@ -26,11 +27,10 @@ def t5rupt(m, fp):
         yield (ops.W, m.costs.ticks("interrupts", name) - m.costs.ticks("interrupts", "T5_FRONT"), 0)
     else:
         yield m.w("interrupts", "DAP_IDLER")
-        fp.sync()
-        fp.lm.dap_pass()
+        fp.vehicle.dap_pass()
         if fp.dap_wanted and not fp.e.WCHVERT_POSMAX:
             fp.t5adr = "PAXIS"
-            fp.lm.dap_idle(False)
+            fp.vehicle.dap_idle(False)
 
 
 def register(m, fp) -> None:

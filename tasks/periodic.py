@@ -3,6 +3,8 @@ no jobs in this model and only take their processor time from the cost table, so
 cost-only handlers (an int of ticks: the machine runs them without a generator)."""
 from __future__ import annotations
 
+__all__ = ["register"]
+
 
 def register(m, fp) -> None:
     m.vectors["T4"] = m.costs.ticks("interrupts", "T4RUPT")

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from executive import ops
 
+__all__ = ["r10r11", "r12read", "register"]
+
 
 def r10r11(m, task, fp):
     """One R10,R11 pass: re-arm (TWIDDLE 25 cs) or LRHTASK, LANDISP, 40-ms pause, the second half."""

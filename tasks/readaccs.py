@@ -9,7 +9,10 @@ from __future__ import annotations
 
 from executive import ops
 from guidance import servicer as nav
-from jobs.program import phase_2_21, phase_5_4
+
+from .phases import phase_2_21, phase_5_4
+
+__all__ = ["readaccs", "rereadac", "register"]
 
 
 def readaccs(m, task, fp):
@@ -17,10 +20,10 @@ def readaccs(m, task, fp):
     e = fp.e
     while True:
         yield m.w("tasks", "READACCS")
-        fp.sync()
-        counts = fp.lm.pipa_counts()
-        fp.lm.zero_pipas()
-        nav.piparead(e, counts, m.time_cs(), fp.lm.cdus())
+        vehicle = fp.vehicle
+        counts = vehicle.pipa_counts()
+        vehicle.zero_pipas()
+        nav.piparead(e, counts, m.time_cs(), vehicle.cdus())
         m.trace.emit(m.env.now, "piptime", "READACCS", e.PIPTIME1)
         yield from m.findvac(0o20, "SERVICER")
         if fp.pipctr < 0:

@@ -2,6 +2,8 @@
 servicer job except RODCOMP"); no lateness test, no attitude command."""
 from __future__ import annotations
 
+__all__ = ["rodtask", "register"]
+
 
 def rodtask(m, task, fp):
     yield m.w("tasks", "RODTASK")

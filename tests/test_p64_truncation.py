@@ -4,7 +4,15 @@ import math
 import numpy as np
 from hypothesis import given, settings, strategies as hs
 
-from guidance.p64.memo194 import LAT, R_LS, truncation_error
+import importlib.util
+from pathlib import Path
+
+# the Memo 194 study lives with its report (docs/memo194/memo194.py), loaded by path
+_spec = importlib.util.spec_from_file_location(
+    "memo194", Path(__file__).resolve().parents[1] / "docs/memo194/memo194.py")
+memo194 = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(memo194)
+LAT, R_LS, truncation_error = memo194.LAT, memo194.R_LS, memo194.truncation_error
 
 # Hand derivation: the site moves d_y = w R cos(lat) dt cos(Az) per pass (WM x LAND, Y component);
 # D = 2.6616995e-6 * 1738090 * cos(3.67 deg) * 2 = 9.2336 m.

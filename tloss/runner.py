@@ -24,24 +24,28 @@ import math
 import random
 from decimal import Decimal
 
+import revisions
+from executive import ops
+from executive.clock import seconds_to_ticks, ticks_to_seconds
 from executive.data_tables import Costs, machine_constants
 from executive.machine import Machine
 from executive.trace import SUMMARY_KINDS, Trace
-from executive import ops
-from guidance.erasable import Erasable
-from guidance.findcduw import initcduw
+from guidance.initial import attitude_hold, flight_state
+from guidance.p64 import COUNTEM
 from guidance.padload import load_pad
-from guidance.servicer import init_state
 from guidance.plant.lm import LM
-from jobs.program import FlightProgram, load_program, program_names, phase_5_4
+from jobs.p64 import high_gate
+from jobs.program import FlightProgram, program_names
+from tasks.phases import phase_5_4
 
 from .models import tloss_model, tloss_percent_label
 from .errors import InputError
 from .metrics import summarize
 from .scenario import builtin_names, resolve, validate
 
-TPS = 1_024_000
-TPC = 10_240
+__all__ = ["build_config", "run", "Run", "scenarios", "programs"]
+
+READACCS_PERIOD_CS = 200     # READACCS's VARDELAY 2SECS: the first READACCS 2 s after t = 0
 
 
 def scenarios() -> list[tuple[str, str]]:
@@ -53,7 +57,8 @@ def scenarios() -> list[tuple[str, str]]:
 
 
 def programs() -> list[tuple[str, str]]:
-    return [(n, load_program(n)["meta"]["description"]) for n in program_names()]
+    """The revisions of revisions/manifest.toml, sorted by name, with their one-line descriptions."""
+    return [(n, revisions.get(n).description) for n in program_names()]
 
 
 def _pct(x, what="--tloss") -> float:
@@ -103,8 +108,8 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides
             raw.setdefault("p64", {}).update(v)
         else:
             raise InputError(f"unknown override {k!r}")
-    prog = sc.get("program", "LM131R1")
-    pad_names = load_pad(load_program(prog)["meta"]["padload"]).names() if prog in program_names() else []
+    prog = sc.get("program", revisions.DEFAULT)
+    pad_names = load_pad(prog).names() if prog in program_names() else []
     cfg = validate(raw, program_names(), set(pad_names))
     cfg["scenario"] = name
     return cfg
@@ -142,36 +147,19 @@ class Run:
                     _inner(rec)
             self._user_sink = inner
             self.trace._sink = sink
-        prog = load_program(cfg["program"])
-        pad = load_pad(prog["meta"]["padload"])
+        pad = load_pad(cfg["program"])
         if cfg["padload"]:
-            pad = pad.replace(**{k.replace("/", "_") if not k[0].isdigit() else k[1:] + "_" + k[0]: v
-                                 for k, v in cfg["padload"].items()})
+            pad = pad.with_values(cfg["padload"])
         self.pad = pad
         opts = cfg["options"]
         self.m = m = Machine(tloss_model(cfg["tloss"]), self.trace, Costs(job_scale=opts["job_cost_scale"]))
         p64m = None
-        if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py)
-            from jobs.p64 import high_gate
-            lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]))
+        if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py), the program's data
+            lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"])
         else:
             lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
         self.lm = lm
-        e = Erasable()
-        init_state(e, pad, lm.r, lm.v, lm.mass, 0, lm.land, lm.wm)
-        initcduw(e)
-        e.UNFC2 = (pad.GHZ, 0.0, 0.0)
-        e.XOVINFLG = False
-        if p64m is not None:
-            e.LAND = tuple(float(x) for x in p64m.st.land)
-            e.HCALC = e.HCALC1 = math.dist(e.R, (0.0, 0.0, 0.0)) - p64m.st.land_abs
-            e.MODREG, e.WCHPHASE, e.WCHPHOLD = 64, 1, 1
-            e.XOVINFLG = True                     # P63/P64: X-axis override inhibited, window pointing on
-            e.UNFC2 = tuple(float(x) for x in p64m.st.unfc2) if any(p64m.st.unfc2) else e.UNFC2
-        lm.zero_pipas()
-        if not pad.HAS_P66HZ:
-            lm.crew["attitude_hold"] = True       # Luminary 131: the crew flies attitude in P66
-        self.e = e
+        self.e = e = flight_state(pad, lm, p64=None if p64m is None else p64m.st)
         self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"])
         fp.p64 = p64m
         m.entries["EXTRAJOB"] = _extrajob
@@ -180,66 +168,76 @@ class Run:
         # t = 0 is the end of a SERVICER pass; the first READACCS comes 2 s later (READACCS's VARDELAY
         # 2SECS).  The DAP is phase-locked 70 ms after every READACCS; 2 s is a whole number of DAP
         # periods, so its first pass is at 70 ms.
-        readaccs_period_cs = 200
         m.start_periodic("T5", k["T5"]["period"], k["T5"]["phase_after_readaccs"])
         m.start_periodic("T4", k["T4"]["period"], k["T4"]["phase"])
         m.start_periodic("DOWN", k["DOWN"]["period"], k["DOWN"]["phase"])
         m.tbase[5] = 0
         m.set_phase(5, phase_5_4())
-        m.schedule_task(readaccs_period_cs, "READACCS")
+        m.schedule_task(READACCS_PERIOD_CS, "READACCS")
         for ev in cfg["crew"]:
-            m.at(round(ev["t_s"] * TPS), self._crew, ev)
+            m.at(seconds_to_ticks(ev["t_s"]), self._crew, ev)
 
     def _crew(self, ev) -> None:
-        m, fp, lm = self.m, self.fp, self.lm
+        m, fp = self.m, self.fp
         a = ev["action"]
-        fp.sync()
+        # the crew's panel, read through the LGC's I/O: every crew event is an instant at which the
+        # vehicle is touched (the plant is brought up to it, whatever the action)
+        crew = fp.vehicle.crew
         m.trace.emit(m.env.now, "crew", a, ev.get("value"))
         if a == "rod_click":
             fp.rod_clicks.append(ev["value"])
             m.request("KEY2")
         elif a == "throttle":
-            lm.crew["auto_throttle"] = ev["value"] == "auto"
+            crew["auto_throttle"] = ev["value"] == "auto"
             if "manual_thrust_N" in ev:
-                lm.crew["manual_thrust_N"] = ev["manual_thrust_N"]
+                crew["manual_thrust_N"] = ev["manual_thrust_N"]
         elif a == "attitude":
-            lm.crew["attitude_hold"] = ev["value"] == "hold" or not self.pad.HAS_P66HZ
+            crew["attitude_hold"] = attitude_hold(ev["value"] == "hold", self.pad)
         elif a == "engine_arm":
-            lm.crew["engine_arm"] = ev["value"]
+            crew["engine_arm"] = ev["value"]
         elif a == "proceed":
             m.request("KEY1")
         elif a == "lpd_click":                    # hand-controller deflections counted by COUNT'EM (RUPT10)
             if fp.p64 is not None:
-                from guidance.p64 import COUNTEM
                 COUNTEM(fp.p64.st, ev["value"].get("az", 0), ev["value"].get("el", 0),
-                        attitude_hold=lm.crew["attitude_hold"])
+                        attitude_hold=crew["attitude_hold"])
         elif a == "extra_jobs":
             _extra_jobs(m, ev["value"], ev["prio"])
 
     def execute(self) -> dict:
         cfg = self.cfg
         m, fp = self.m, self.fp
-        end = round(cfg["duration_s"] * TPS)
-        after = round(cfg["after_touchdown_s"] * TPS)
+        end = seconds_to_ticks(cfg["duration_s"])
+        after = seconds_to_ticks(cfg["after_touchdown_s"])
+        step = seconds_to_ticks(1.0)
         t = 0
         stop = end
         while t < stop:
-            t = min(t + TPS, stop)
+            t = min(t + step, stop)
             m.run(t)
             if fp.touchdown_seen and stop == end:
                 stop = min(end, m.env.now + after)
-        fp.sync()
+        fp.vehicle.catch_up()                     # the plant at the run's end (Run.lm for callers)
         m.finish()
         if self._summary_records is not None:
             self.trace._sink = self._user_sink
-            s = summarize(self._summary_records)
+            records = self._summary_records
         else:
-            s = summarize(self.trace.records)
+            records = self.trace.records
+        s = summarize(records)
         out = {"program": cfg["program"], "scenario": cfg["scenario"],
                "tloss_percent": tloss_percent_label(cfg["tloss"]), "tloss_model": cfg["tloss"],
-               "seed": cfg["seed"], "sim_end_s": m.env.now / TPS}
+               "seed": cfg["seed"], "sim_end_s": ticks_to_seconds(_elapsed_ticks(records))}
         out.update(s)
         return out
+
+
+def _elapsed_ticks(records) -> int:
+    """The run's length in ticks, from the trace's end-of-run ``account`` record (its ``elapsed``)."""
+    for rec in reversed(records):
+        if rec[1] == "account":
+            return rec[3][3]
+    raise ValueError("the trace has no account record (the run did not finish)")
 
 
 def run(config: dict, trace: Trace | None = None) -> dict:

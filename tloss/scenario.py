@@ -7,7 +7,7 @@ Format (every table optional except [scenario]):
     [scenario]
     name = "apollo13-p66"
     description = "one line"
-    program = "LM131R1"           # a preset of jobs/data/programs
+    program = "LM131R1"           # a revision of revisions/manifest.toml (`tloss programs`)
     duration_s = 120.0            # longest simulated time
     after_touchdown_s = 2.0       # keep running this long after touchdown
     seed = 1
@@ -45,7 +45,8 @@ Format (every table optional except [scenario]):
     [p64]                         # start at high gate in P64 (jobs/p64.py); [initial] is then ignored
     config = "B"                  # Memo 194 configuration A | B | C
     fix = false                   # the memo's fix (|LAND| doubled first: 1/16-m grid)
-    program = "LUMINARY178"       # the P64 revision data (guidance/p64/data)
+    # the P64 data are the [scenario] program's (its manifest `p64` entry); a program without any
+    # (LUMINARY131, EARLY-AUTO-P66) cannot start in P64
     # high-gate state (p64_guidance.md 6.2): alt_m, range_m, hdot_mps, vdown_mps, vy_mps,
     # frame_rot_mrad, mass_kg, tgo_guess_s, t_ref_s
 """
@@ -54,6 +55,9 @@ from __future__ import annotations
 import math
 import tomllib
 from pathlib import Path
+
+import revisions
+from executive.clock import TICKS_PER_MCT, TICKS_PER_MS, TICKS_PER_SECOND
 
 from .errors import InputError
 
@@ -65,7 +69,7 @@ _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass
          "manual_thrust_N"}
 _OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
 _ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click"}
-_P64 = {"config", "fix", "quant_mode", "program", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
+_P64 = {"config", "fix", "quant_mode", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
         "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
 
 
@@ -131,7 +135,7 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
     out: dict = {}
     out["name"] = str(sc.get("name", "unnamed"))
     out["description"] = str(sc.get("description", ""))
-    prog = sc.get("program", "LM131R1")
+    prog = sc.get("program", revisions.DEFAULT)
     if prog not in programs:
         raise InputError(f"unknown program {prog!r} (known: {', '.join(programs)})")
     out["program"] = prog
@@ -226,14 +230,20 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
         events.append(e)
     out["crew"] = events
     if "p64" in raw:                      # only then: configs without P64 stay as they were
+        if not revisions.get(prog).has_p64:
+            with_p64 = [n for n in programs if revisions.get(n).has_p64]
+            raise InputError(f"program {prog} has no P64 data, so the scenario cannot start in P64 "
+                             f"(programs with P64 data: {', '.join(with_p64)})")
         out["p64"] = _p64(raw["p64"])
     return out
 
 
 def _p64(t) -> dict:
     """[p64]: start at high gate in P64 (jobs/p64.py); Memo 194 configuration and the high-gate state."""
+    if isinstance(t, dict) and "program" in t:
+        raise InputError("p64.program is not a key: the [scenario] program decides the P64 data")
     _keys(t, _P64, "p64")
-    o = {"config": "B", "fix": False, "quant_mode": "m194", "program": "LUMINARY178"}
+    o = {"config": "B", "fix": False, "quant_mode": "m194"}
     if "config" in t:
         if t["config"] not in ("A", "B", "C"):
             raise InputError(f"p64.config must be 'A', 'B' or 'C', not {t['config']!r}")
@@ -246,11 +256,6 @@ def _p64(t) -> dict:
         if t["quant_mode"] not in ("m194", "coordinate", "none"):
             raise InputError(f"p64.quant_mode must be 'm194', 'coordinate' or 'none', not {t['quant_mode']!r}")
         o["quant_mode"] = t["quant_mode"]
-    if "program" in t:
-        from guidance.p64.program import REVISIONS as P64_REVISIONS
-        if not isinstance(t["program"], str) or t["program"] not in P64_REVISIONS:
-            raise InputError(f"unknown p64.program {t['program']!r} (known: {', '.join(sorted(P64_REVISIONS))})")
-        o["program"] = t["program"]
     rng = {"alt_m": (100, 20000), "range_m": (0, 1e5), "hdot_mps": (-500, 500), "vdown_mps": (-500, 2000),
            "vy_mps": (-100, 100), "frame_rot_mrad": (-100, 100), "mass_kg": (2000, 20000),
            "tgo_guess_s": (10, 1000), "t_ref_s": (0, 3600)}
@@ -298,13 +303,13 @@ def _tloss(t, duration_s: float) -> dict:
                 b = _num(b, "tloss.sources stop_s", a)
             srcs.append({"rate": rate, "start_s": a, "stop_s": b})
         total = sum(s["rate"] for s in srcs)
-        if total * 12 >= 1_024_000:
+        if total * TICKS_PER_MCT >= TICKS_PER_SECOND:
             raise InputError("tloss.sources steal 100 % or more of the processor")
         return {"sources": srcs}
     _keys(v, {"mct", "period_ms", "phase_ms"}, "tloss.bursts")
     mct = _num(v.get("mct"), "tloss.bursts mct", 1, 1e6)
     per = _num(v.get("period_ms"), "tloss.bursts period_ms", 0, 1e5, lo_open=True)
     ph = _num(v.get("phase_ms", 0.0), "tloss.bursts phase_ms", 0)
-    if mct * 12 >= per * 1024:
+    if mct * TICKS_PER_MCT >= per * TICKS_PER_MS:
         raise InputError("tloss.bursts steal 100 % or more of the processor")
     return {"bursts": {"mct": int(mct), "period_ms": per, "phase_ms": ph}}

@@ -1,6 +1,6 @@
 """Memo 194 on the machine: the yaw at P64 terminus as jobs/p64.py computes it (SERVICER every 2 s on the
 Executive, THROTTLE, the real FINDCDUW -2, the DAP and the 6-DOF plant), for configurations A, B, C and
-the seven redesignation situations of the standalone study (guidance/p64/memo194.py REDES_CASES), against
+the seven redesignation situations of the standalone study (docs/memo194/memo194.py REDES_CASES), against
 the standalone ideal-timing driver (guidance/p64/driver.py); and a TLOSS sweep of apollo14-p64 with the
 project's sweep engine (`tloss sweep`).
 
@@ -25,15 +25,17 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
+HERE = Path(__file__).resolve().parent
+for _p in (ROOT, HERE):
+    if str(_p) not in sys.path:
+        sys.path.insert(0, str(_p))
 
+from executive.clock import ticks_to_seconds          # noqa: E402
 from executive.trace import Trace                      # noqa: E402
 from guidance.p64.driver import Redesignation, run_p64  # noqa: E402
-from guidance.p64.memo194 import REDES_CASES            # noqa: E402
+from memo194 import REDES_CASES                        # noqa: E402  (docs/memo194/memo194.py)
 from tloss import runner                                # noqa: E402
 
-TPS = 1_024_000
 CONFIGS = ("A", "B", "C")
 DURATION_S = 150.0          # the hand-over is at ~141 s; touchdown is not needed for the yaw
 CLICK_AFTER_S = 0.4
@@ -67,7 +69,7 @@ def _yaw_rows(tr: Trace) -> list[dict]:
     yaws = tr.of("p64_yaw")
     rows = []
     for p, y in zip(passes, yaws):
-        rows.append({"t": p[0] / TPS, "tgo": p[3][1], "switched": p[3][2], "gain": p[3][4],
+        rows.append({"t": ticks_to_seconds(p[0]), "tgo": p[3][1], "switched": p[3][2], "gain": p[3][4],
                      "cduxd": y[3][1], "yaw": y[3][2], "psi_mrad": y[3][3], "dpsi_mrad": y[3][4]})
     return rows
 

@@ -26,7 +26,8 @@ throttle-up)::
 
 Modules: core (the listing routines), program (revision data), erasable (state), fixedpoint,
 cduw (a small local FINDCDUW equivalent for the standalone driver), driver (ideal-timing point-mass
-P64 run), memo194 (the Memo 194 studies and plots -> docs/memo194/).
+P64 run), approach (high-gate geometry, frame azimuth, THROTTLE's measured acceleration; shared by the
+driver and jobs/p64.py).  The Memo 194 studies and plots are a report: docs/memo194/memo194.py.
 """
 from .core import (COUNTEM, P64CEED, P64PassResult, apply_config, lunar_rate_sm, p64_pass)
 from .erasable import P64Erasable, P64Options

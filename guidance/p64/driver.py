@@ -18,9 +18,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import core
-from .cduw import body_axes, findcduw
+from .approach import erected_frame, frame_azimuth, place_in_frame, site_at_start
+from .cduw import body_axes, commanded_angles, findcduw
 from .erasable import P64Erasable, P64Options
-from .program import load_program
+from .program import MEMO194_PROGRAM, load_program
 
 DPSVEX = 2955.89
 
@@ -58,7 +59,7 @@ def _rk_step(r, v, a_thr, dt, n=10):
     return r, v
 
 
-def run_p64(config: str = "B", fix: bool = False, quant_mode: str = "m194", program: str = "LUMINARY178",
+def run_p64(config: str = "B", fix: bool = False, quant_mode: str = "m194", program: str = MEMO194_PROGRAM,
             azimuth_deg: float = 283.7, redes: list[Redesignation] | None = None,
             vy0: float = 0.31, frame_rot0: float = 0.004, proceed: bool = True,
             r0g=(2200.0, 0.0, -7900.0), v0g=(-45.0, None, 150.0), mass0: float = 8500.0,
@@ -73,26 +74,13 @@ def run_p64(config: str = "B", fix: bool = False, quant_mode: str = "m194", prog
     core.apply_config(st)
     st.wm = core.lunar_rate_sm(lat, azimuth_deg)
     # Site: XP through it at t_ref (about touchdown); at t = 0 it is rotated back by -w t_ref.
-    land0 = np.array([rls, 0.0, 0.0])
-    ang = -np.linalg.norm(st.wm) * t_ref_s
-    k = st.wm / np.linalg.norm(st.wm)
-    land_t0 = (land0 * math.cos(ang) + np.cross(k, land0) * math.sin(ang)
-               + k * np.dot(k, land0) * (1 - math.cos(ang)))
-    st.land = np.array([core.truncate_toward_zero(x, 0.125) for x in land_t0])
+    st.land = site_at_start(st.wm, rls, t_ref_s)
     st.land_true = st.land.copy()
     st.land_abs = float(np.linalg.norm(st.land))
     # Initial guidance frame: GAINAPPR = 0 erection at the initial state, turned frame_rot0 about XG.
-    xg = core.unit(st.land)
-    zg0 = np.array([0.0, 0.0, 1.0])
-    zg0 = core.unit(zg0 - np.dot(zg0, xg) * xg)
-    yg0 = np.cross(zg0, xg)
-    c, s = math.cos(frame_rot0), math.sin(frame_rot0)
-    zg, yg = c * zg0 + s * yg0, -s * zg0 + c * yg0          # rotated toward +Y (right) by frame_rot0
-    st.cg = np.vstack([xg, yg, zg])
+    st.cg = erected_frame(st.land, frame_rot0)
     vy = vy0 if v0g[1] is None else v0g[1]
-    r = st.land + st.cg.T @ np.array(r0g)
-    v_surf = st.cg.T @ np.array([v0g[0], vy, v0g[2]])
-    v = v_surf + np.cross(st.wm, r)
+    r, v = place_in_frame(st.land, st.cg, st.wm, r0g, (v0g[0], vy, v0g[2]))
     # Already in P64: mode 64, RUPT10 on, TTF from a guess (Newton converges from it).
     st.wchphase = st.wchphold = 1
     st.flpass0 = 1
@@ -126,13 +114,11 @@ def run_p64(config: str = "B", fix: bool = False, quant_mode: str = "m194", prog
         znb = body_axes(*cdud)[2] if cdud is not None else st.cg[2]
         if cdud is None:
             cdud, _, _ = findcduw(out.unfc2, out.unwc2, np.zeros(3), znb, out.ogabias)
-            from .cduw import commanded_angles
             cdud = commanded_angles(out.unfc2, out.unwc2, znb, out.ogabias)[0]
         else:
             cdud, _, _ = findcduw(out.unfc2, out.unwc2, cdud, znb, out.ogabias)
         # bookkeeping
-        zg = st.cg[2]
-        psi = math.atan2(zg[1], zg[2])                     # frame azimuth, + to the right (SM)
+        psi = frame_azimuth(st.cg)                         # frame azimuth, + to the right (SM)
         rel = r - st.land
         rg = st.cg @ rel
         rho_h = math.hypot(rg[1], rg[2])

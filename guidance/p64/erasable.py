@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .program import P64Program, load_program
+from .program import MEMO194_PROGRAM, P64Program, load_program
 
 
 @dataclass
@@ -34,7 +34,7 @@ class P64Options:
 
 @dataclass
 class P64Erasable:
-    prog: P64Program = field(default_factory=load_program)
+    prog: P64Program = field(default_factory=lambda: load_program(MEMO194_PROGRAM))   # standalone studies
     opts: P64Options = field(default_factory=P64Options)
     wchphase: int = 1            # -1 IGNALG, 0 BRAKQUAD (P63), 1 APPRQUAD (P64), 2 VERTICAL (P66)
     wchphold: int = 1

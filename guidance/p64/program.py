@@ -1,20 +1,31 @@
 """Program revisions as data: padload values, the erasable layout the CGCALC mistake reads, and the
-redesignation step sizes.  Data files: guidance/p64/data/{luminary178,lm131r1,luminary210}.toml.
+redesignation step sizes.  Data files: guidance/p64/data/, one per revision that has P64 data, named by the
+revision's ``p64`` entry in revisions/manifest.toml.
 
 The padload block is turned into a word-level memory image (address -> signed word) so that the
 misindexed reads of CGCALC fetch the real neighbouring words, exactly as the listing does.
 """
 from __future__ import annotations
 
+import copy
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 
 import numpy as np
 
+import revisions
+
 from .fixedpoint import (UNIT_TO_LGC, dp_value, octal_to_word, sp_value, to_dp_words, to_sp_word)
 
-REVISIONS = {"LUMINARY178": "luminary178.toml", "LM131R1": "lm131r1.toml", "LUMINARY210": "luminary210.toml"}
+__all__ = ["Item", "P64Program", "load_program", "p64_revisions", "MEMO194_PROGRAM"]
+
+MEMO194_PROGRAM = "LUMINARY178"    # the revision Luminary Memo 194 analyses (the standalone studies' default)
+
+
+def p64_revisions() -> list[str]:
+    """The manifest's revisions that have P64 data."""
+    return [n for n in revisions.names() if revisions.get(n).has_p64]
 
 
 @dataclass
@@ -88,13 +99,17 @@ class P64Program:
         return self.dp(it.addr + self.targtdex[phase], it.scale) / UNIT_TO_LGC[it.unit]
 
     def copy(self) -> "P64Program":
-        import copy
         return copy.deepcopy(self)
 
 
-def load_program(name: str = "LUMINARY178") -> P64Program:
-    """Load a revision's data file and build its memory image."""
-    fname = REVISIONS[name.upper()]
+def load_program(name: str) -> P64Program:
+    """Load a revision's P64 data file (its manifest ``p64``) and build its memory image.  KeyError for an
+    unknown revision, ValueError for one without P64 data."""
+    rev = revisions.get(name.upper())
+    if rev.p64 is None:
+        raise ValueError(f"revision {rev.name} has no P64 data (revisions with P64 data: "
+                         f"{', '.join(p64_revisions())})")
+    fname = rev.p64
     text = resources.files("guidance.p64").joinpath("data").joinpath(fname).read_text()
     d = tomllib.loads(text)
     pr = d["program"]

@@ -182,6 +182,21 @@ class LM:
     def mass_kg(self) -> float:
         return self.mass
 
+    @property
+    def nominal_thrust_N(self) -> float:
+        """The DPS nominal thrust F_NOM (100 %), N: what thrust percentages are of."""
+        return self.p["F_NOM"]
+
+    @property
+    def default_mass_kg(self) -> float:
+        """The plant's default initial mass MASS0 (kg), used when an init gives no mass_kg."""
+        return self.p["MASS0"]
+
+    @property
+    def body_rate_q(self) -> float:
+        """The body pitch (Q) rate now, rad/s."""
+        return self.w[1]
+
     def _isp(self, f):
         p = self.p
         frac = f / p["F_NOM"]

@@ -1,6 +1,9 @@
 """Luminary Memo 194 studies with the P64 guidance code: Fig. 4 sawtooth (before/after the fix),
 configurations A/B/C, the yaw at P64 terminus, seven redesignation situations, and the plots and
-results table in docs/memo194/.  Run:  python -m guidance.p64.memo194 [outdir]
+results table in docs/memo194/ (a report: it reads the guidance, the guidance never reads it).
+Run:  .venv/bin/python docs/memo194/memo194.py [outdir]     (default docs/memo194)
+Users: docs/memo194/machine_study.py (REDES_CASES), tests/test_p64_truncation.py (truncation_error), both
+loading this file by its path.
 """
 from __future__ import annotations
 
@@ -10,10 +13,17 @@ from pathlib import Path
 
 import numpy as np
 
-from . import core
-from .driver import Redesignation, predicted_dpsi, run_p64
-from .erasable import P64Erasable, P64Options
-from .program import load_program
+ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+import matplotlib                                                         # noqa: E402
+from guidance.p64 import core                                             # noqa: E402
+from guidance.p64.driver import Redesignation, predicted_dpsi, run_p64    # noqa: E402
+from guidance.p64.erasable import P64Erasable, P64Options                 # noqa: E402
+from guidance.p64.program import MEMO194_PROGRAM, load_program           # noqa: E402
+
+__all__ = ["R_LS", "LAT", "REDES_CASES", "truncation_error", "fig4", "run_matrix", "main"]
 
 R_LS = 1738090.0          # M194 Fig. 4 "LANDING SITE RADIUS = 1738.090"
 LAT = -3.67               # Fra Mauro [spec 6.1]
@@ -33,7 +43,7 @@ def truncation_error(az_deg: float, fix: bool = False, quant_mode: str = "m194",
                      lat: float = LAT, dt_cs: float = 200.0, land_y: float = 0.0) -> tuple[float, float]:
     """One TTFINCR (the guidance code itself) on a site on the grid at (radius, land_y, 0):
     returns (applied Y step, error = applied - exact), in m."""
-    st = P64Erasable(prog=load_program("LUMINARY178"), opts=P64Options(fix=fix, quant_mode=quant_mode))
+    st = P64Erasable(prog=load_program(MEMO194_PROGRAM), opts=P64Options(fix=fix, quant_mode=quant_mode))
     st.wm = core.lunar_rate_sm(lat, az_deg)
     st.land = np.array([radius, land_y, 0.0])
     st.land_true = st.land.copy()
@@ -62,9 +72,8 @@ def run_matrix():
 
 
 def main(outdir: str = "docs/memo194") -> None:
-    import matplotlib
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt     # after choosing the backend
     od = Path(outdir)
     od.mkdir(parents=True, exist_ok=True)
     lines = []

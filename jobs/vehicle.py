@@ -1,0 +1,78 @@
+"""The LGC's I/O with the vehicle: the PIPAs, the CDUs, the landing radar, the THRUST counter, the DAP's
+cells and the crew's switches, seen from the flight program.
+
+The plant (guidance.plant.lm.LM) keeps its own time; the machine keeps the LGC's.  This object is the
+one place where the two meet: every read or command first brings the plant up to the machine's present
+instant, so the jobs and tasks never advance the plant by hand.  (Advancing twice to the same instant is
+a no-op, so the plant sees exactly the instants at which the flight program touches it.)
+"""
+from __future__ import annotations
+
+from executive.clock import ticks_to_seconds
+
+__all__ = ["VehicleIO"]
+
+
+class VehicleIO:
+    """The vehicle as the flight program reaches it, kept in step with the machine's clock."""
+
+    __slots__ = ("lm", "_env")
+
+    def __init__(self, lm, env):
+        self.lm = lm
+        self._env = env
+
+    def catch_up(self):
+        """The plant brought up to the machine's present instant (returned)."""
+        lm = self.lm
+        lm.advance(ticks_to_seconds(self._env.now))
+        return lm
+
+    # sensors
+    def pipa_counts(self):
+        return self.catch_up().pipa_counts()
+
+    def zero_pipas(self) -> None:
+        self.catch_up().zero_pipas()
+
+    def cdus(self):
+        return self.catch_up().cdus()
+
+    def cdud(self):
+        return self.catch_up().cdud()
+
+    def radar(self) -> dict:
+        return self.catch_up().radar()
+
+    def body_rate_q(self) -> float:
+        """The body's pitch rate now (rad/s): what DEIMUBOB's lever-arm correction reads."""
+        return self.catch_up().body_rate_q
+
+    @property
+    def touchdown(self):
+        return self.catch_up().touchdown
+
+    @property
+    def crew(self) -> dict:
+        """The crew's switches (auto_throttle, attitude_hold, engine_arm, manual_thrust_N)."""
+        return self.catch_up().crew
+
+    # commands
+    def thrust_pulses(self, n: int) -> None:
+        self.catch_up().thrust_pulses(n)
+
+    def thrust_percent(self, force_n: float) -> float:
+        """A thrust command in percent of the engine's nominal thrust."""
+        return 100.0 * force_n / self.lm.nominal_thrust_N
+
+    def dap_load(self, cmd) -> None:
+        self.catch_up().dap_load(cmd)
+
+    def dap_stoprate(self) -> None:
+        self.catch_up().dap_stoprate()
+
+    def dap_idle(self, flag: bool = True) -> None:
+        self.catch_up().dap_idle(flag)
+
+    def dap_pass(self) -> None:
+        self.catch_up().dap_pass()

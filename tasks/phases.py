@@ -1,0 +1,38 @@
+"""The restart-table entries used in descent (spec 1.7, Errata B8, M15, M17): what PHASCHNG records for
+groups 2, 3 and 5, and what a restart then re-establishes.
+
+A neutral home read by both the tasks (READACCS, R10,R11) and the jobs (SERVICER, LUNLAND); tasks never
+import jobs.
+"""
+from __future__ import annotations
+
+from executive.activities import PhaseEntry, PhaseItem
+
+__all__ = ["phase_5_3", "phase_5_4", "phase_5_servicer", "phase_2_21", "phase_3_guidance"]
+
+
+def phase_5_3() -> PhaseEntry:
+    """Group 5 phase 3 (LUNLAND PHASCHNG 00035, 'retain only PIPA task'): REREADAC 200 cs after TBASE5."""
+    return PhaseEntry(3, [PhaseItem("task", "REREADAC", delay_cs=200)], "A")
+
+
+def phase_5_4() -> PhaseEntry:
+    """Group 5 phase 4 (READACCS MAKEACCS GNUTFAZ5): as 5.3, the 2-s PIPA task after TBASE5
+    (estimated: RESTART_TABLES 5.4SPOT not read; the PIPA cycle is what group 5 protects)."""
+    return PhaseEntry(4, [PhaseItem("task", "REREADAC", delay_cs=200)], "A")
+
+
+def phase_5_servicer() -> PhaseEntry:
+    """OCT 16035 / 20000 / GETABVAL (SERVICER start, type B, Errata B8): REREADAC + a PRIO20 SERVICER."""
+    return PhaseEntry(3, [PhaseItem("task", "REREADAC", delay_cs=200),
+                          PhaseItem("job", "SERVICER", prio=0o20, findvac=True)], "B")
+
+
+def phase_2_21() -> PhaseEntry:
+    """Group 2 phase 2.21 while the R10,R11 chain runs (SERVICER p.854): R10,R11 25 cs after TBASE2."""
+    return PhaseEntry(21, [PhaseItem("task", "R10R11", delay_cs=25)], "A")
+
+
+def phase_3_guidance() -> PhaseEntry:
+    """LUNLAND OCT 05023 / 20000 (type C): restart the guidance job at PRIO20 (M17)."""
+    return PhaseEntry(2, [PhaseItem("job", "GUIDRESTART", prio=0o20, findvac=True)], "C")
