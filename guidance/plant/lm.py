@@ -26,6 +26,8 @@ API (times in s, SI units; all deterministic for a given rng):
   contact              None or the same at probe contact (contact light).
   commanded_thrust_pct, thrust_N, mass_kg, crew (dict: auto_throttle, attitude_hold, engine_arm,
   manual_thrust_N), state() -> surface-relative dict for logging.
+  nominal_thrust_N (F_NOM, what thrust percentages are of), default_mass_kg (MASS0), body_rate_q (the
+  pitch rate now, rad/s): accessors, so that callers need not read the parameter table ``p``.
 Attitude model (documented approximation of the DAP, guidance_math.md 6.7): per body axis a rate-limited,
 acceleration-limited tracker of the ramped CDUD minus the FINDCDUW lag angle: inside the deadband the DAP
 nulls the rate error to the commanded rate; outside it flies the time-optimal switching curve
