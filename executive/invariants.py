@@ -44,12 +44,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-PRIO_SHIFT = 9
-LOW9 = (1 << PRIO_SHIFT) - 1
-DEFAULT_POOLS = (8, 5, 9)                 # core sets, VACs, waitlist tasks (machine.toml [pools])
-READACCS_PERIOD = 2_048_000               # 2 s = 200 cs of 10,240 ticks
-TPC = 10_240                              # ticks per centisecond (one TIME3 count)
-NOVAC_LOW9 = 0o120                        # machine.toml [priority] novac_low9 (VACRLEAS makes a job NOVAC)
+from .clock import TICKS_PER_CS
+from .data_tables import machine_constants
+
+_MACHINE = machine_constants()
+PRIO_SHIFT: int = _MACHINE["priority_word"]["prio_shift"]
+"""The nominal priority (PRIOnn) sits above the low 9 bits of the priority word (machine.toml)."""
+NOVAC_LOW9: int = _MACHINE["priority_word"]["novac_low9"]
+"""The low 9 bits of a NOVAC job's priority word; VACRLEAS makes a job NOVAC (machine.toml)."""
+DEFAULT_POOLS: tuple[int, int, int] = (_MACHINE["pools"]["core_sets"], _MACHINE["pools"]["vac_areas"],
+                                       _MACHINE["pools"]["waitlist_tasks"])
+"""Core sets, VAC areas, waitlist tasks (machine.toml [pools])."""
+READACCS_PERIOD: int = 200 * TICKS_PER_CS
+"""READACCS's VARDELAY 2SECS: 200 cs (LM131R1 SERVICER READACCS); a trace header gives its own."""
 DETAIL_KINDS = frozenset({"hold", "dispatch", "rupt", "rupt_end", "jask_end", "pools", "task_run"})
 
 
@@ -78,9 +85,12 @@ def _rec(r) -> tuple:
 
 # ------------------------------------------------------------------ shared job-state replay
 class _Jobs:
-    """Job states rebuilt from job_new/prio/sleep/wake/job_end/flush/dispatch/restart."""
+    """Job states rebuilt from job_new/prio/sleep/wake/job_end/flush/dispatch/vacrleas/restart."""
 
-    def __init__(self):
+    def __init__(self, prio_shift: int = PRIO_SHIFT, novac_low9: int = NOVAC_LOW9):
+        self.prio_shift = prio_shift
+        self.low9 = (1 << prio_shift) - 1
+        self.novac_low9 = novac_low9
         self.word: dict[int, int] = {}
         self.name: dict[int, str] = {}
         self.vac: dict[int, int] = {}
@@ -102,7 +112,7 @@ class _Jobs:
         elif k == "prio":
             jid = d[0]
             if jid in self.word:
-                self.word[jid] = (d[2] << PRIO_SHIFT) | (self.word[jid] & LOW9)
+                self.word[jid] = (d[2] << self.prio_shift) | (self.word[jid] & self.low9)
         elif k == "sleep":
             self.asleep.add(d[0])
             if self.running == d[0]:
@@ -122,12 +132,38 @@ class _Jobs:
             jid = d[0]
             if jid in self.word:
                 self.vac[jid] = 0
-                self.word[jid] = (self.word[jid] & ~LOW9) | NOVAC_LOW9
+                self.word[jid] = (self.word[jid] & ~self.low9) | self.novac_low9
         elif k == "restart":
             self.word.clear()
             self.vac.clear()
             self.asleep.clear()
             self.running = -1
+
+
+class _Processor:
+    """Who holds the processor above the jobs, rebuilt from rupt/rupt_end/hold/jask_end/restart: the
+    open interrupt (``open``: its ``rupt`` record, or the ``restart`` record while the restart code,
+    vector GOJAM, runs; ``vector``: its name) and whether the DAP jask (level 2) has not ended."""
+
+    __slots__ = ("open", "vector", "jask")
+
+    def __init__(self):
+        self.open = None
+        self.vector = None
+        self.jask = False
+
+    def apply(self, r) -> None:
+        k = r[1]
+        if k == "rupt":
+            self.open, self.vector = r, r[2]
+        elif k == "rupt_end":
+            self.open = self.vector = None
+        elif k == "restart":
+            self.open, self.vector, self.jask = r, "GOJAM", False
+        elif k == "jask_end":
+            self.jask = False
+        elif k == "hold" and r[3][0] == 2:
+            self.jask = True
 
 
 def _has_detail(records) -> bool:
@@ -194,26 +230,21 @@ def no_nesting(records, **_) -> list[Violation]:
     ``rupt_end`` closes.
     """
     out = []
-    open_ = None
+    cpu = _Processor()
     for r in records:
         k = r[1]
-        if k == "rupt":
-            if open_ is not None:
-                out.append(Violation("no_nesting", r[0], f"interrupt {r[2]} taken while {open_[2]} is in progress",
-                                     (open_, r)))
-            open_ = r
-        elif k == "rupt_end":
-            if open_ is None or open_[2] != r[2]:
-                what = "none" if open_ is None else open_[2]
-                out.append(Violation("no_nesting", r[0], f"end of interrupt {r[2]} while {what} is open",
-                                     (r,) if open_ is None else (open_, r)))
-            open_ = None
-        elif k == "restart":
-            open_ = (r[0], "rupt", "GOJAM", ("GOJAM",))
+        if k == "rupt" and cpu.open is not None:
+            out.append(Violation("no_nesting", r[0], f"interrupt {r[2]} taken while {cpu.vector} is in progress",
+                                 (cpu.open, r)))
+        elif k == "rupt_end" and (cpu.open is None or cpu.vector != r[2]):
+            what = "none" if cpu.open is None else cpu.vector
+            out.append(Violation("no_nesting", r[0], f"end of interrupt {r[2]} while {what} is open",
+                                 (r,) if cpu.open is None else (cpu.open, r)))
+        cpu.apply(r)
     return out
 
 
-def one_holder(records, **_) -> list[Violation]:
+def one_holder(records, prio_shift=PRIO_SHIFT, novac_low9=NOVAC_LOW9, **_) -> list[Violation]:
     """One processor holder at a time, and the ``hold`` records say which (needs detail tracing).
 
     While an interrupt (or the restart code) is open only level-1 holders appear; a level-2 holder
@@ -222,41 +253,30 @@ def one_holder(records, **_) -> list[Violation]:
     job running and nothing else holding.
     """
     out = []
-    jobs = _Jobs()
-    open_ = None
-    jask = False
+    jobs = _Jobs(prio_shift, novac_low9)
+    cpu = _Processor()
     for r in records:
         t, k, n, d = r
-        if k == "rupt":
-            open_ = r
-        elif k == "rupt_end":
-            open_ = None
-        elif k == "jask_end":
-            jask = False
-        elif k == "restart":
-            open_ = r
-            jask = False
-        elif k == "hold":
+        if k == "hold":
             level, jid = d[0], d[1]
             if level == 1:
-                if open_ is None:
+                if cpu.open is None:
                     out.append(Violation("one_holder", t, f"interrupt-level holder {n} with no interrupt open", (r,)))
-                continue
-            if open_ is not None:
+            elif cpu.open is not None:
                 out.append(Violation("one_holder", t, f"{n} (level {level}) holds the processor while "
-                                     f"{open_[2]} is in progress", (open_, r)))
-            if level == 2:
-                jask = True
-                continue
-            if jask:
-                out.append(Violation("one_holder", t, f"{n} (level {level}) holds the processor while the DAP "
-                                     "jask has not ended", (r,)))
-            if level == 3:
-                if jid != jobs.running or jid not in jobs.word:
-                    out.append(Violation("one_holder", t, f"{n} (job {jid}) holds level 3 but the running job is "
-                                         f"{jobs.running}", (r,)))
-            elif level == 4 and n == "DUMMYJOB" and jobs.running != -1 and jobs.running in jobs.word:
-                out.append(Violation("one_holder", t, f"DUMMYJOB holds while job {jobs.running} is running", (r,)))
+                                     f"{cpu.open[2]} is in progress", (cpu.open, r)))
+            if level not in (1, 2):
+                if cpu.jask:
+                    out.append(Violation("one_holder", t, f"{n} (level {level}) holds the processor while "
+                                         "the DAP jask has not ended", (r,)))
+                if level == 3:
+                    if jid != jobs.running or jid not in jobs.word:
+                        out.append(Violation("one_holder", t, f"{n} (job {jid}) holds level 3 but the running "
+                                             f"job is {jobs.running}", (r,)))
+                elif level == 4 and n == "DUMMYJOB" and jobs.running != -1 and jobs.running in jobs.word:
+                    out.append(Violation("one_holder", t, f"DUMMYJOB holds while job {jobs.running} is running",
+                                         (r,)))
+        cpu.apply(r)
         jobs.apply(r)
     return out
 
@@ -264,7 +284,7 @@ def one_holder(records, **_) -> list[Violation]:
 _HOWS = {"CHANG", "PRIOCHNG", "ENDOFJOB", "JOBSLEEP", "IDLE", "DIRECT"}
 
 
-def switch_points(records, **_) -> list[Violation]:
+def switch_points(records, prio_shift=PRIO_SHIFT, novac_low9=NOVAC_LOW9, **_) -> list[Violation]:
     """No job switch except at a check point or PRIOCHNG/ENDOFJOB/JOBSLEEP (``dispatch`` records' how).
 
     - CHANG: the outgoing job is still running and the new job's priority word is strictly greater;
@@ -274,33 +294,21 @@ def switch_points(records, **_) -> list[Violation]:
     - never while an interrupt, the restart code or the DAP jask holds the processor.
     """
     out = []
-    jobs = _Jobs()
-    open_ = None
-    jask = False
+    jobs = _Jobs(prio_shift, novac_low9)
+    cpu = _Processor()
     last = {}                      # job id -> last record of kinds prio/job_end/sleep
     for r in records:
         t, k, n, d = r
-        if k == "rupt":
-            open_ = r
-        elif k == "rupt_end":
-            open_ = None
-        elif k == "restart":
-            open_ = r
-            jask = False
-        elif k == "hold" and d[0] == 2:
-            jask = True
-        elif k == "jask_end":
-            jask = False
-        elif k in ("prio", "job_end", "sleep"):
+        if k in ("prio", "job_end", "sleep"):
             last[d[0]] = r
         elif k == "dispatch":
             jid, prev, how = d[0], d[1], d[2]
             bad = None
             if how not in _HOWS:
                 bad = f"unknown switch {how!r}"
-            elif open_ is not None:
-                bad = f"job switch ({how}) while {open_[2]} is in progress"
-            elif jask:
+            elif cpu.open is not None:
+                bad = f"job switch ({how}) while {cpu.open[2]} is in progress"
+            elif cpu.jask:
                 bad = f"job switch ({how}) while the DAP jask holds the processor"
             elif jid not in jobs.word:
                 bad = f"dispatch of job {jid}, which does not exist"
@@ -328,11 +336,13 @@ def switch_points(records, **_) -> list[Violation]:
                     bad = f"{how} dispatch while job {jobs.running} is running"
             if bad:
                 out.append(Violation("switch_points", t, bad, (r,)))
+        cpu.apply(r)
         jobs.apply(r)
     return out
 
 
-def most_urgent(records, max_check_gap=None, tloss=None, **_) -> list[Violation]:
+def most_urgent(records, max_check_gap=None, tloss=None, prio_shift=PRIO_SHIFT, novac_low9=NOVAC_LOW9,
+                **_) -> list[Violation]:
     """The running job is the most urgent ready job except between check points.
 
     Always: at every ``dispatch`` the dispatched job's priority word is >= that of every other active
@@ -344,7 +354,7 @@ def most_urgent(records, max_check_gap=None, tloss=None, **_) -> list[Violation]
     TLOSS).  Needs detail tracing.
     """
     out = []
-    jobs = _Jobs()
+    jobs = _Jobs(prio_shift, novac_low9)
     P = tloss.P if tloss is not None else (lambda x: x)
     waiting_since = None           # tick a more urgent job became ready while the running job held on
     used = 0                       # running job's processor ticks since then
@@ -449,7 +459,8 @@ def pool_limits(records, pools=DEFAULT_POOLS, **_) -> list[Violation]:
     return out
 
 
-def readaccs_period(records, period=READACCS_PERIOD, names=("READACCS", "REREADAC"), **_) -> list[Violation]:
+def readaccs_period(records, readaccs_period=READACCS_PERIOD, ticks_per_cs=TICKS_PER_CS,
+                    names=("READACCS", "REREADAC"), **_) -> list[Violation]:
     """READACCS runs exactly every 2 s of TIME3: each run re-schedules itself with VARDELAY 2SECS, and
     the next run is due exactly 200 cs after the TIME3 count at that VARDELAY, and runs as due.
 
@@ -459,6 +470,7 @@ def readaccs_period(records, period=READACCS_PERIOD, names=("READACCS", "REREADA
     otherwise.  A restart starts a new chain (the REREADAC re-creation, due after TBASE5 or in 10 ms),
     so the first run after a restart is not compared with the last one before it.  Needs detail tracing.
     """
+    period, cs = readaccs_period, ticks_per_cs
     out = []
     prev = None          # the previous run of the chain (task_run record)
     sched = {}           # task_id -> its task_sched record
@@ -484,10 +496,10 @@ def readaccs_period(records, period=READACCS_PERIOD, names=("READACCS", "REREADA
             elif prev is not None:
                 if cont is None or s is None or cont[3][0] != tid:
                     bad = f"{r[2]} (task {tid}) is not the continuation of the previous READACCS"
-                elif s[3][2] * TPC != period:
-                    bad = f"{r[2]} re-scheduled with a {s[3][2]}-cs delay (not {period // TPC} cs)"
+                elif s[3][2] * cs != period:
+                    bad = f"{r[2]} re-scheduled with a {s[3][2]}-cs delay (not {period // cs} cs)"
                 else:
-                    want = (s[0] // TPC) * TPC + period
+                    want = (s[0] // cs) * cs + period
                     if due != want:
                         bad = (f"{r[2]} due {due - prev[3][1]} ticks after the previous one (not {period} "
                                f"+ {want - period - prev[3][1]} of whole-centisecond lateness)")
@@ -610,14 +622,17 @@ CHECKS = {
 
 def check(records, *, only=None, skip=(), tloss=None, max_check_gap=None, too_few=None,
           rodcomp_exclusive=False, pools=DEFAULT_POOLS, readaccs=True, require_account=True,
-          require_detail=True) -> list[Violation]:
+          require_detail=True, readaccs_period=READACCS_PERIOD, ticks_per_cs=TICKS_PER_CS,
+          prio_shift=PRIO_SHIFT, novac_low9=NOVAC_LOW9) -> list[Violation]:
     """Run the invariants on a detail trace; returns every violation, in tick order.
 
     ``only``/``skip``: names from ``CHECKS``.  ``tloss``: the run's TLOSS model (sharpens
     account_balance and most_urgent).  ``max_check_gap``: see ``most_urgent``.  ``too_few``: TOOFEW
     for the 01466 rule (None: not checked).  ``rodcomp_exclusive``: check it (revisions that promise
-    one job in RODCOMP).  ``readaccs``: check the 2-s READACCS period.  Raises ``NoDetailError`` on a
-    trace recorded without detail (unless ``require_detail=False``).
+    one job in RODCOMP).  ``readaccs``: check the 2-s READACCS period.  The machine constants
+    (``pools``, ``readaccs_period`` and ``ticks_per_cs`` in ticks, the priority word's ``prio_shift``
+    and ``novac_low9``) default to machine.toml's; a trace header gives the ones it was recorded with.
+    Raises ``NoDetailError`` on a trace recorded without detail (unless ``require_detail=False``).
     """
     recs = [_rec(r) for r in records]
     if require_detail and recs and not _has_detail(recs):
@@ -632,7 +647,8 @@ def check(records, *, only=None, skip=(), tloss=None, max_check_gap=None, too_fe
     if unknown:
         raise KeyError(f"unknown invariant(s): {', '.join(unknown)}")
     opts = dict(tloss=tloss, max_check_gap=max_check_gap, too_few=too_few, pools=pools,
-                require_account=require_account)
+                require_account=require_account, readaccs_period=readaccs_period, ticks_per_cs=ticks_per_cs,
+                prio_shift=prio_shift, novac_low9=novac_low9)
     out = []
     for n in names:
         out.extend(CHECKS[n](recs, **opts))

@@ -111,7 +111,8 @@ def _checked(tloss, skip=()):
     from executive import invariants
     from executive.trace import Trace
     from tloss import runner
-    from tloss.check import options_from_header, trace_header
+    from tloss.check import options_from_header
+    from tloss.recording import trace_header
     cfg = runner.build_config("apollo14-p64-redesig", tloss=tloss)
     tr = Trace(detail=True)
     s = runner.run(cfg, tr)

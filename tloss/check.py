@@ -1,22 +1,22 @@
 """`tloss check TRACE` and `tloss run --check`: the scheduling invariants (executive.invariants) as a
-command.
+command.  It reads the trace and its header and nothing else: the header's ``checker`` section,
+written when the trace was recorded (``tloss.recording``), says which invariants the program promised,
+its TOOFEW, the machine constants and the TLOSS model, so an old trace is checked against what it was
+recorded with, whatever the data files say today.
 
-- ``options_from_header(header) -> dict``: the ``executive.invariants.check`` options a trace header
-  implies: ``rodcomp_exclusive`` from the program revision's feature of that name
-  (jobs/data/programs/<NAME>.toml), ``too_few`` from the revision's padload TOOFEW (only for revisions
-  with the 2LATE466 lateness test, i.e. the 01466 rule; a ``padload`` override in the header wins) and
-  ``tloss`` (the TLOSS model) when the header records the run's [tloss] table as ``tloss_model``.
-  Without a header (or without a ``program``) only the revision-independent invariants are checked.
-- ``trace_header(config, summary) -> dict``: the header `tloss run --trace FILE` writes (scenario,
-  program, tloss_percent, seed, tloss_model, padload overrides), so that ``tloss check FILE`` checks
-  exactly what ``tloss run --check`` would.
+- ``options_from_header(header) -> dict``: the ``executive.invariants.check`` options the header's
+  ``checker`` section gives: ``rodcomp_exclusive`` (the revision promises it), ``too_few`` (only for a
+  revision with the 2LATE466 lateness test, i.e. the 01466 rule), ``tloss`` (the TLOSS model rebuilt
+  from its description), ``pools``, ``readaccs_period`` (ticks), ``ticks_per_cs``, ``prio_shift`` and
+  ``novac_low9``.  A header without that section (a trace recorded by an older version) is bad input.
+- ``tloss_from_description(desc)``: the ``executive.stealing`` model a header describes;
 - ``check_file(path) -> (header, violations)``: load a trace file and check it; bad input (missing,
-  truncated or malformed file, a trace without detail records, an unknown program in the header) raises
+  truncated or malformed file, a trace without detail records, an old or malformed header) raises
   ``tloss.errors.InputError`` with one line.
-- ``run_checked(config, trace=None) -> (summary, violations)``: run one descent with the detail trace
-  (``Trace(detail=True)``, or the one given) and check it right after.
-- CLI glue: ``add_check_parser(subparsers)``, ``check_main(args)``, ``add_run_check_option(run_parser)``
-  and ``report(violations, stream)``.
+- ``check_records(records, header) -> violations``.
+- CLI glue: ``add_check_parser(subparsers)``, ``check_main(args)``, ``add_run_check_option(run_parser)``,
+  ``check_run(records, header)`` and ``report(violations, stream)``.  ``tloss.recording.run_checked``
+  runs a descent and checks it.
 
 Exit status of ``tloss check``: 0 every invariant holds, 1 violations (listed on stdout, one a line:
 ``<invariant> at tick <tick>: <message>``), 2 bad input (one line on stderr).
@@ -27,55 +27,51 @@ import sys
 
 from .errors import InputError
 
+__all__ = ["EXIT_OK", "EXIT_VIOLATIONS", "EXIT_BAD_INPUT", "options_from_header", "tloss_from_description",
+           "check_records", "check_file", "report", "check_main", "add_check_parser", "add_run_check_option",
+           "check_run"]
+
 EXIT_OK, EXIT_VIOLATIONS, EXIT_BAD_INPUT = 0, 1, 2
+CHECKER_VERSION = 1            # the header layout tloss.recording writes (its CHECKER_VERSION)
+
+
+def tloss_from_description(desc: dict):
+    """The stolen-time model of a header's ``checker.tloss`` description (ticks, exact fractions)."""
+    from fractions import Fraction
+
+    from executive.stealing import Bursts, Constant, Profile
+
+    kind = desc["model"]
+    if kind == "constant":
+        return Constant(Fraction(desc["fraction"]))
+    if kind == "profile":
+        return Profile([(int(t), Fraction(f)) for t, f in desc["points"]])
+    if kind == "bursts":
+        return Bursts(desc["mct"], desc["period"], desc["phase"])
+    raise ValueError(f"unknown model {kind!r}")
 
 
 def options_from_header(header: dict | None) -> dict:
     """``executive.invariants.check`` keyword options for a trace recorded with ``header``."""
-    from guidance.padload import load_pad
-    from jobs.program import load_program, program_names
-
-    from . import runner
-
-    header = header or {}
-    opts: dict = {}
-    prog = header.get("program")
-    if prog is not None:
-        if prog not in program_names():
-            raise InputError(f"trace header names an unknown program {prog!r} "
-                             f"(known: {', '.join(program_names())})")
-        p = load_program(prog)
-        opts["rodcomp_exclusive"] = bool(p["features"].get("rodcomp_exclusive", False))
-        pad = load_pad(p["meta"]["padload"])
-        over = header.get("padload") or {}
-        if isinstance(over, dict) and over:
-            try:
-                pad = pad.replace(**{k.replace("/", "_") if not k[0].isdigit() else k[1:] + "_" + k[0]: v
-                                     for k, v in over.items()})
-            except Exception as e:
-                raise InputError(f"trace header: bad padload overrides ({e})") from None
-        if getattr(pad, "HAS_LATENESS_TEST", False) and "TOOFEW" in pad.names():
-            opts["too_few"] = int(pad.TOOFEW)
-    tm = header.get("tloss_model")
-    if tm is not None:
-        try:
-            from .scenario import _tloss
-
-            opts["tloss"] = runner.tloss_model(_tloss(tm, float("inf")))
-        except InputError as e:
-            raise InputError(f"trace header: bad tloss_model ({e})") from None
-        except Exception as e:
-            raise InputError(f"trace header: bad tloss_model ({type(e).__name__}: {e})") from None
+    section = (header or {}).get("checker")
+    if not isinstance(section, dict) or section.get("version") != CHECKER_VERSION:
+        raise InputError("the trace header has no checker section: the trace was recorded by an older "
+                         "version of tloss (record it again with `tloss run --trace FILE`)")
+    try:
+        promises, machine, pools = section["promises"], section["machine"], section["machine"]["pools"]
+        opts = {"rodcomp_exclusive": bool(promises["rodcomp_exclusive"]),
+                "pools": (int(pools["core_sets"]), int(pools["vac_areas"]), int(pools["waitlist_tasks"])),
+                "readaccs_period": int(machine["readaccs_period_ticks"]),
+                "ticks_per_cs": int(machine["ticks_per_cs"]),
+                "prio_shift": int(machine["prio_shift"]),
+                "novac_low9": int(machine["novac_low9"])}
+        if promises["lateness_test"] and section["too_few"] is not None:
+            opts["too_few"] = int(section["too_few"])
+        if section["tloss"] is not None:
+            opts["tloss"] = tloss_from_description(section["tloss"])
+    except (KeyError, TypeError, ValueError, ZeroDivisionError) as e:
+        raise InputError(f"trace header: malformed checker section ({type(e).__name__}: {e})") from None
     return opts
-
-
-def trace_header(config: dict, summary: dict) -> dict:
-    """The trace-file header of a run: what ``tloss check`` needs to check it like ``run --check``."""
-    h = {k: summary.get(k) for k in ("scenario", "program", "tloss_percent", "seed")}
-    h["tloss_model"] = config.get("tloss")
-    if config.get("padload"):
-        h["padload"] = config["padload"]
-    return h
 
 
 def check_records(records, header: dict | None = None) -> list:
@@ -100,23 +96,6 @@ def check_file(path: str) -> tuple[dict, list]:
     if not records:
         raise InputError(f"{path}: the trace holds no records")
     return header, check_records(records, header)
-
-
-def run_checked(config: dict, trace=None) -> tuple[dict, list]:
-    """Run one descent with the detail trace and check it: ``(summary, violations)``.
-
-    ``trace``: an ``executive.trace.Trace(detail=True)`` that keeps its records (default: a new one).
-    """
-    from executive.trace import Trace
-
-    from . import runner
-
-    if trace is None:
-        trace = Trace(detail=True)
-    if not trace.detail:
-        raise ValueError("run_checked needs a detail trace: Trace(detail=True)")
-    summary = runner.run(config, trace=trace)
-    return summary, check_records(trace.records, trace_header(config, summary))
 
 
 def report(violations, stream=None, what="trace") -> int:
@@ -172,6 +151,6 @@ def add_run_check_option(run_parser) -> None:
                                  "status 1 with the violations on stderr when any fails")
 
 
-def check_run(config: dict, summary: dict, records) -> int:
+def check_run(records, header: dict) -> int:
     """`tloss run --check` after the run: violations to stderr (stdout keeps the summary); 0 or 1."""
-    return report(check_records(records, trace_header(config, summary)), sys.stderr, what="run")
+    return report(check_records(records, header), sys.stderr, what="run")

@@ -13,10 +13,11 @@ import os
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
-from .check import add_check_parser, add_run_check_option, check_run, trace_header
-from .errors import InputError
+from executive.clock import TICKS_PER_SECOND, seconds_to_ticks
 
-TICKS_PER_S = 1_024_000
+from .check import add_check_parser, add_run_check_option, check_run
+from .errors import InputError
+from .recording import trace_header
 
 
 class UsageError(Exception):
@@ -179,12 +180,8 @@ def write_trace_file(records, path: str, meta: dict) -> None:
     if text is not None:
         _write_output(path, text)
         return
-    try:
-        from executive.tracefile import write_trace
-    except ImportError:  # fallback: the same JSON lines without header and end marker
-        _write_output(path, "".join(json.dumps([t, k, n, list(d)], separators=(",", ":")) + "\n"
-                                    for t, k, n, d in records))
-        return
+    from executive.tracefile import write_trace
+
     try:
         write_trace(records, path, header=meta)
     except OSError as e:
@@ -204,10 +201,8 @@ def read_trace_file(path: str) -> list:
             raise InputError(f"cannot read {path}: {e.strerror or e}") from None
         except (KeyError, ValueError, TypeError) as e:
             raise InputError(f"{path}: not a trace CSV ({e})") from None
-    try:
-        from executive.tracefile import TraceFileError, load_trace
-    except ImportError:
-        raise InputError("reading JSON-lines trace files needs executive.tracefile") from None
+    from executive.tracefile import TraceFileError, load_trace
+
     try:
         return load_trace(path)
     except TraceFileError as e:
@@ -252,9 +247,10 @@ def cmd_run(args) -> int:
 
         trace = Trace(detail=True)
     summary = r.run(cfg, trace=trace) if trace is not None else r.run(cfg)
+    header = trace_header(cfg, summary) if trace is not None else None
     if args.trace:
-        write_trace_file(trace.records, args.trace, trace_header(cfg, summary))
-    status = check_run(cfg, summary, trace.records) if args.check else 0  # violations: stderr, 1
+        write_trace_file(trace.records, args.trace, header)
+    status = check_run(trace.records, header) if args.check else 0  # violations: stderr, 1
     _out(_dump(summary) + "\n" if args.json else human_summary(summary))
     return status
 
@@ -376,11 +372,11 @@ def cmd_timeline(args) -> int:
         trace = Trace(detail=True)
         summary = r.run(cfg, trace=trace)
         records, meta = trace.records, _meta(summary)
-    t_from = None if args.t_from is None else round(args.t_from * TICKS_PER_S)
-    t_to = None if args.t_to is None else round(args.t_to * TICKS_PER_S)
+    t_from = None if args.t_from is None else seconds_to_ticks(args.t_from)
+    t_to = None if args.t_to is None else seconds_to_ticks(args.t_to)
     end = max((r[0] for r in records), default=0)
     if t_from is not None and t_from >= end:
-        raise InputError(f"--from {args.t_from} s is not before the end of the trace ({end / TICKS_PER_S:g} s)")
+        raise InputError(f"--from {args.t_from} s is not before the end of the trace ({end / TICKS_PER_SECOND:g} s)")
     text = timeline.render(fmt, records, t_from, t_to, meta=meta)
     if args.output and args.output != "-":
         _write_output(args.output, text)
