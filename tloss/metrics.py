@@ -1,117 +1,165 @@
-"""Run metrics, computed from the event trace and nothing else (summary record kinds suffice)."""
+"""Run metrics, computed from the event trace and nothing else (summary record kinds suffice).
+
+``summarize(records)`` reads the records once; each record kind that counts has one handler in
+``_Tally.HANDLERS`` (keyed on executive.trace KINDS), and ``_Tally.summary()`` puts the figures
+together.
+"""
 from __future__ import annotations
 
-TPS = 1_024_000
+from executive.clock import TICKS_PER_SECOND
+
+__all__ = ["summarize", "YAW_LAST_N"]
+
 YAW_LAST_N = 5            # p64.yaw: the last 5 P64 passes (10 s, tgo ~20 s to the phase switch, M194 Fig. 5)
+
+
+def _s(tick: int) -> float:
+    return tick / TICKS_PER_SECOND
+
+
+def _mean(xs):
+    return sum(xs) / len(xs) if xs else None
+
+
+class _Tally:
+    """The running figures of one trace; one method per record kind that counts."""
+
+    def __init__(self):
+        self.tests = self.omissions = self.throttlings = self.restarts = self.rod_max = 0
+        self.late: list[float] = []
+        self.alarms: list[dict] = []
+        self.in_rod: set[int] = set()
+        self.touchdown = self.cpu = None
+        self.fcs: list[float] = []
+        self.first_omission = self.first_1466 = None
+        self.p64_t: list[float] = []
+        self.p64_piptimes: list = []
+        self.p64_tgo: list[float] = []
+        self.p64_switch = self.p64_handover = None
+        self.p64_fc: list[float] = []
+        self.p64_yaw: list[tuple] = []
+        self.piptime_s = None
+
+    def piptime(self, tick, name, data):
+        self.piptime_s = data[0] / 100.0
+
+    def p64_pass(self, tick, name, data):
+        self.p64_t.append(_s(tick))
+        self.p64_piptimes.append(self.piptime_s)
+        self.p64_tgo.append(data[1])
+        if data[2] and self.p64_switch is None:
+            self.p64_switch = {"t_s": round(_s(tick), 6), "tgo_s": round(data[1], 6)}
+
+    def p64_throttle(self, tick, name, data):
+        self.p64_fc.append(data[1])
+
+    def p64_yaw_(self, tick, name, data):
+        self.p64_yaw.append(data)
+
+    def p64_handover_(self, tick, name, data):
+        if self.p64_handover is None:
+            self.p64_handover = _s(tick)
+
+    def p66_test(self, tick, name, data):
+        self.tests += 1
+        self.late.append(data[1] / 100.0)
+
+    def omission(self, tick, name, data):
+        self.omissions += 1
+        if self.first_omission is None:
+            self.first_omission = _s(tick)
+
+    def throttle(self, tick, name, data):
+        self.throttlings += 1
+        if self.touchdown is None:    # in flight: on the surface P66 keeps commanding (engine not stopped)
+            self.fcs.append(data[1])
+
+    def alarm(self, tick, name, data):
+        self.alarms.append({"code": name, "t_s": round(_s(tick), 6)})
+        if name == "01466" and self.first_1466 is None:
+            self.first_1466 = _s(tick)
+
+    def restart(self, tick, name, data):
+        self.restarts += 1
+        self.in_rod.clear()
+
+    def rodcomp(self, tick, name, data):
+        if data[1] == "enter":
+            self.in_rod.add(data[0])
+            if len(self.in_rod) > self.rod_max:
+                self.rod_max = len(self.in_rod)
+        else:
+            self.in_rod.discard(data[0])
+
+    def job_gone(self, tick, name, data):
+        self.in_rod.discard(data[0])
+
+    def touchdown_(self, tick, name, data):
+        if self.touchdown is None:
+            self.touchdown = {"t_s": round(_s(tick), 6), "vz_mps": round(data[0], 6),
+                              "vh_mps": round(data[1], 6), "tilt_deg": round(data[2], 6)}
+
+    def account(self, tick, name, data):
+        busy, idle, stolen, elapsed = data
+        self.cpu = {"busy": busy / elapsed if elapsed else 0.0, "idle": idle / elapsed if elapsed else 0.0,
+                    "stolen": stolen / elapsed if elapsed else 0.0,
+                    "busy_ticks": busy, "idle_ticks": idle, "stolen_ticks": stolen, "elapsed_ticks": elapsed}
+
+    HANDLERS = {"piptime": piptime, "p64_pass": p64_pass, "p64_throttle": p64_throttle, "p64_yaw": p64_yaw_,
+                "p64_handover": p64_handover_, "p66_test": p66_test, "omission": omission,
+                "throttle": throttle, "alarm": alarm, "restart": restart, "rodcomp": rodcomp,
+                "flush": job_gone, "job_end": job_gone, "touchdown": touchdown_, "account": account}
+
+    def p64(self) -> dict | None:
+        """The P64 figures, or None for a run that never was in P64."""
+        if not self.p64_t and self.p64_handover is None:
+            return None
+        # pass timing: when each pass's outputs were ready, measured from the PIPA read it used
+        ready = [t - pt for t, pt in zip(self.p64_t, self.p64_piptimes) if pt is not None]
+        gaps = [b - a for a, b in zip(self.p64_t, self.p64_t[1:])]
+        fc = self.p64_fc
+        return {"passes": len(self.p64_t),
+                "interval_s": {"mean": _mean(gaps), "max": max(gaps) if gaps else None},
+                "ready_after_piptime_s": {"mean": _mean(ready), "max": max(ready) if ready else None},
+                "first_tgo_s": self.p64_tgo[0] if self.p64_tgo else None,
+                "phase_switch": self.p64_switch,
+                "handover_s": None if self.p64_handover is None else round(self.p64_handover, 6),
+                "throttle": {"min_pct": min(fc) if fc else None, "max_pct": max(fc) if fc else None,
+                             "max_step_pct": max((abs(b - a) for a, b in zip(fc, fc[1:])), default=0.0)},
+                "yaw": _p64_yaw(self.p64_yaw)}
+
+    def summary(self) -> dict:
+        fcs = self.fcs
+        steps = [abs(b - a) for a, b in zip(fcs, fcs[1:])]
+        out = {
+            "p66": {"servicer_passes": self.tests, "omissions": self.omissions, "throttlings": self.throttlings,
+                    "lateness_s": {"max": max(self.late) if self.late else None, "mean": _mean(self.late)},
+                    "first_omission_s": self.first_omission, "first_01466_s": self.first_1466},
+            "alarms": self.alarms,
+            "restarts": self.restarts,
+            "rodcomp_max_concurrency": self.rod_max,
+            "touchdown": self.touchdown,
+            "cpu": self.cpu,
+            "throttle": {"max_step_pct": max(steps) if steps else 0.0,
+                         "min_pct": min(fcs) if fcs else None, "max_pct": max(fcs) if fcs else None},
+        }
+        p64 = self.p64()
+        if p64 is not None:
+            # only runs that start in P64 carry the key, so P66-only summaries stay byte-identical to the
+            # regression fixtures (tests/fixtures/speed); readers use summary.get("p64")
+            out["p64"] = p64
+        return out
 
 
 def summarize(records) -> dict:
     """The P66, alarm, restart, RODCOMP, touchdown, CPU and throttle figures of one run's trace."""
-    tests = 0
-    omissions = 0
-    throttlings = 0
-    late = []
-    alarms = []
-    restarts = 0
-    in_rod: set[int] = set()
-    rod_max = 0
-    touchdown = None
-    cpu = None
-    fcs = []
-    first_omission = first_1466 = None
-    p64_t: list[float] = []
-    p64_piptimes: list[float] = []
-    p64_tgo: list[float] = []
-    p64_switch = None
-    p64_handover = None
-    p64_fc: list[float] = []
-    p64_yaw: list[tuple] = []
-    piptime_s = None
+    tally = _Tally()
+    handlers = _Tally.HANDLERS
     for tick, kind, name, data in records:
-        if kind == "piptime":
-            piptime_s = data[0] / 100.0
-        elif kind == "p64_pass":
-            p64_t.append(tick / TPS)
-            p64_piptimes.append(piptime_s)
-            p64_tgo.append(data[1])
-            if data[2] and p64_switch is None:
-                p64_switch = {"t_s": round(tick / TPS, 6), "tgo_s": round(data[1], 6)}
-        elif kind == "p64_throttle":
-            p64_fc.append(data[1])
-        elif kind == "p64_yaw":
-            p64_yaw.append(data)
-        elif kind == "p64_handover" and p64_handover is None:
-            p64_handover = tick / TPS
-        elif kind == "p66_test":
-            tests += 1
-            late.append(data[1] / 100.0)
-        elif kind == "omission":
-            omissions += 1
-            if first_omission is None:
-                first_omission = tick / TPS
-        elif kind == "throttle":
-            throttlings += 1
-            if touchdown is None:          # in flight: on the surface P66 keeps commanding (engine not stopped)
-                fcs.append(data[1])
-        elif kind == "alarm":
-            alarms.append({"code": name, "t_s": round(tick / TPS, 6)})
-            if name == "01466" and first_1466 is None:
-                first_1466 = tick / TPS
-        elif kind == "restart":
-            restarts += 1
-            in_rod.clear()
-        elif kind == "rodcomp":
-            if data[1] == "enter":
-                in_rod.add(data[0])
-                if len(in_rod) > rod_max:
-                    rod_max = len(in_rod)
-            else:
-                in_rod.discard(data[0])
-        elif kind in ("flush", "job_end"):
-            in_rod.discard(data[0])
-        elif kind == "touchdown" and touchdown is None:
-            touchdown = {"t_s": round(tick / TPS, 6), "vz_mps": round(data[0], 6), "vh_mps": round(data[1], 6),
-                         "tilt_deg": round(data[2], 6)}
-        elif kind == "account":
-            busy, idle, stolen, elapsed = data
-            cpu = {"busy": busy / elapsed if elapsed else 0.0, "idle": idle / elapsed if elapsed else 0.0,
-                   "stolen": stolen / elapsed if elapsed else 0.0,
-                   "busy_ticks": busy, "idle_ticks": idle, "stolen_ticks": stolen, "elapsed_ticks": elapsed}
-    steps = [abs(b - a) for a, b in zip(fcs, fcs[1:])]
-    p64 = None
-    if p64_t or p64_handover is not None:
-        # pass timing: when each pass's outputs were ready, measured from the PIPA read it used
-        ready = [t - pt for t, pt in zip(p64_t, p64_piptimes) if pt is not None]
-        gaps = [b - a for a, b in zip(p64_t, p64_t[1:])]
-        p64 = {"passes": len(p64_t),
-               "interval_s": {"mean": sum(gaps) / len(gaps) if gaps else None,
-                              "max": max(gaps) if gaps else None},
-               "ready_after_piptime_s": {"mean": sum(ready) / len(ready) if ready else None,
-                                         "max": max(ready) if ready else None},
-               "first_tgo_s": p64_tgo[0] if p64_tgo else None,
-               "phase_switch": p64_switch,
-               "handover_s": None if p64_handover is None else round(p64_handover, 6),
-               "throttle": {"min_pct": min(p64_fc) if p64_fc else None, "max_pct": max(p64_fc) if p64_fc else None,
-                            "max_step_pct": max((abs(b - a) for a, b in zip(p64_fc, p64_fc[1:])), default=0.0)},
-               "yaw": _p64_yaw(p64_yaw)}
-    out = {
-        "p66": {"servicer_passes": tests, "omissions": omissions, "throttlings": throttlings,
-                "lateness_s": {"max": max(late) if late else None,
-                               "mean": sum(late) / len(late) if late else None},
-                "first_omission_s": first_omission, "first_01466_s": first_1466},
-        "alarms": alarms,
-        "restarts": restarts,
-        "rodcomp_max_concurrency": rod_max,
-        "touchdown": touchdown,
-        "cpu": cpu,
-        "throttle": {"max_step_pct": max(steps) if steps else 0.0,
-                     "min_pct": min(fcs) if fcs else None, "max_pct": max(fcs) if fcs else None},
-    }
-    if p64 is not None:
-        # only runs that start in P64 carry the key, so P66-only summaries stay byte-identical to the
-        # regression fixtures (tests/fixtures/speed); readers use summary.get("p64")
-        out["p64"] = p64
-    return out
+        handler = handlers.get(kind)
+        if handler is not None:
+            handler(tally, tick, name, data)
+    return tally.summary()
 
 
 def _p64_yaw(recs) -> dict | None:

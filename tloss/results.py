@@ -118,34 +118,51 @@ def columns_of(rows: list[dict]) -> list[str]:
     return COLUMNS + extra
 
 
-def _norm(v):
+def finite(obj):
+    """``obj`` with every NaN or infinite float replaced by None (JSON has no NaN); tuples become lists."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [finite(v) for v in obj]
+    return obj
+
+
+def _extra_type(values) -> str:
+    """The column type of a field outside ``KNOWN``, from its values (None aside): 'null' when all
+    are None, 'bool', 'int64', 'float64' (ints and floats), else 'string' (each value as text)."""
+    kinds = {type(v) for v in values if v is not None}
+    if not kinds:
+        return "null"
+    if kinds == {bool}:
+        return "bool_"
+    if kinds == {int}:
+        return "int64"
+    if kinds <= {int, float}:
+        return "float64"
+    return "string"
+
+
+def _cell_value(v, text: bool):
     if isinstance(v, float) and not math.isfinite(v):
         return None
+    if text and v is not None and not isinstance(v, str):
+        return str(v)
     return v
 
 
 def write_parquet(path, rows: list[dict]) -> None:
+    """The rows as a Parquet table: the ``KNOWN`` columns with their types, the others typed from
+    their values."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     cols = columns_of(rows)
-    arrays, fields = [], []
-    for c in cols:
-        vals = [_norm(r.get(c)) for r in rows]
-        arr = None
-        if c in TYPES:
-            try:
-                arr = pa.array(vals, type=getattr(pa, TYPES[c])())
-            except (pa.ArrowInvalid, pa.ArrowTypeError, TypeError, OverflowError):
-                arr = None
-        if arr is None:
-            try:
-                arr = pa.array(vals)
-            except (pa.ArrowInvalid, pa.ArrowTypeError):
-                arr = pa.array([None if v is None else str(v) for v in vals], type=pa.string())
-        arrays.append(arr)
-        fields.append(pa.field(c, arr.type))
-    table = pa.Table.from_arrays(arrays, schema=pa.schema(fields))
+    types = {c: TYPES.get(c) or _extra_type([r.get(c) for r in rows]) for c in cols}
+    schema = pa.schema([pa.field(c, getattr(pa, types[c])()) for c in cols])
+    table = pa.Table.from_pylist([{c: _cell_value(r.get(c), types[c] == "string") for c in cols} for r in rows],
+                                 schema=schema)
     with atomic_path(path) as tmp:
         pq.write_table(table, tmp)
 

@@ -170,17 +170,6 @@ def _resolve(runner: str):
     return getattr(importlib.import_module(mod), attr)
 
 
-def _finite(obj):
-    """NaN and infinities (no JSON for them) become None."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite(v) for v in obj]
-    return obj
-
-
 def run_batch(items: list, runner: str = DEFAULT_RUNNER) -> list[dict]:
     """Run a batch of (run_id, config) pairs; return one journal entry per run.  Module-level so
     that process pools and Dask workers can import it; never raises for a failing run."""
@@ -189,7 +178,7 @@ def run_batch(items: list, runner: str = DEFAULT_RUNNER) -> list[dict]:
     for rid, cfg in items:
         t0, c0 = time.perf_counter(), time.process_time()
         try:
-            s = _finite(fn(cfg))
+            s = results.finite(fn(cfg))
             json.dumps(s, allow_nan=False)  # a summary must be plain JSON
             out.append({"run_id": rid, "status": "ok", "summary": s,
                         "wall_s": round(time.perf_counter() - t0, 6),
@@ -257,51 +246,44 @@ class Engine:
                 self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True,
                                              dashboard_address=None, silence_logs=logging.ERROR)
                 self._client = Client(self._cluster)
+            self._pool = self._client.get_executor(pure=False)
         return self
 
     def __exit__(self, *exc):
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
         if self._client is not None:
+            self._pool.shutdown(wait=False)           # Dask's executor: cancels what is still queued
             self._client.close()
+        elif self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
         if self._cluster is not None:
             self._cluster.close()
         self._pool = self._client = self._cluster = None
         return False
 
     def map(self, batches: list[list]):
-        """Yield the journal entries of each batch as it completes (completion order)."""
+        """Yield the journal entries of each batch as it completes (completion order).
+
+        The process pool and Dask take the same path: both are concurrent.futures executors (Dask's
+        through ``Client.get_executor``); a batch whose worker fails becomes failed entries.
+        """
         if not batches:
             return
         if self.executor == "serial":
             for b in batches:
                 yield run_batch(b, self.runner)
-        elif self.executor == "process":
-            from concurrent.futures import as_completed
+            return
+        from concurrent.futures import as_completed
 
-            futs = {self._pool.submit(run_batch, b, self.runner): b for b in batches}
-            try:
-                for f in as_completed(futs):
-                    try:
-                        yield f.result()
-                    except Exception as e:
-                        yield _failed_batch(futs[f], e)
-            finally:
-                for f in futs:
-                    f.cancel()
-        else:
-            from distributed import as_completed
-
-            futs = self._client.map(run_batch, batches, runner=self.runner, pure=False)
-            index = {f.key: b for f, b in zip(futs, batches)}
-            try:
-                for f in as_completed(futs):
-                    try:
-                        yield f.result()
-                    except Exception as e:
-                        yield _failed_batch(index[f.key], e)
-            finally:
-                self._client.cancel(futs)
+        futs = {self._pool.submit(run_batch, b, self.runner): b for b in batches}
+        try:
+            for f in as_completed(futs):
+                try:
+                    yield f.result()
+                except Exception as e:
+                    yield _failed_batch(futs[f], e)
+        finally:
+            for f in futs:
+                f.cancel()
 
 
 def batch_size(n_todo: int, workers: int, executor: str) -> int:
