@@ -12,6 +12,7 @@ import csv
 import io
 import json
 
+from executive.clock import TICKS_PER_SECOND
 from executive.trace import KINDS
 
 FIELD_COLUMNS: list[str] = []
@@ -53,7 +54,7 @@ def render(records, t_from: int | None = None, t_to: int | None = None) -> str:
     for tick, kind, name, data in records:
         if (t_from is not None and tick < t_from) or (t_to is not None and tick > t_to):
             continue
-        row = {"tick": str(tick), "t_s": repr(tick / 1_024_000), "kind": kind, "name": str(name)}
+        row = {"tick": str(tick), "t_s": repr(tick / TICKS_PER_SECOND), "kind": kind, "name": str(name)}
         k = KINDS.get(kind)
         names = k.fields if k else tuple(f"field{i}" for i in range(len(data)))
         for f, v in zip(names, data):

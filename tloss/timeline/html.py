@@ -12,11 +12,14 @@ from __future__ import annotations
 import html
 import json
 
-from .model import TICKS_PER_S, Timeline, cpu_class, finite, first_seen_order
+from executive.clock import TICKS_PER_SECOND
+
+from ..results import finite
+from .model import Timeline, cpu_class, first_seen_order
 
 
 def data(tl: Timeline, meta: dict | None = None) -> dict:
-    S = TICKS_PER_S
+    S = TICKS_PER_SECOND
     rows = []
     rows.append({"label": "CPU", "slices": [[s / S, e / S, cpu_class(n, lv), f"{n} (level {lv})"]
                                             for s, e, n, lv, _ in tl.cpu]})

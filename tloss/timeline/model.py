@@ -17,10 +17,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from executive.clock import ticks_to_seconds
 from executive.trace import KINDS
 
-TICKS_PER_S = 1_024_000
-TICKS_PER_CS = 10_240
+from ..results import finite
+
+__all__ = ["Timeline", "build", "cpu_class", "fields_of", "first_seen_order", "finite", "INSTANT_KINDS"]
 
 
 def fields_of(rec) -> dict:
@@ -62,7 +64,7 @@ class Timeline:
     end_tick: int = 0
 
     def seconds(self, tick) -> float:
-        return tick / TICKS_PER_S
+        return ticks_to_seconds(tick)
 
 
 INSTANT_KINDS = ("alarm", "omission", "restart", "piptime", "p66_test", "touchdown", "prio",
@@ -72,6 +74,218 @@ INSTANT_KINDS = ("alarm", "omission", "restart", "piptime", "p66_test", "touchdo
 def _clip(iv, t0, t1):
     s, e = max(iv[0], t0), min(iv[1], t1)
     return (s, e) + tuple(iv[2:]) if e > s else None
+
+
+class _Builder:
+    """Reads the records once: one handler per record kind (``HANDLERS``, keyed on executive.trace
+    KINDS) updates the open intervals; ``finish`` closes what is still open at the end of the trace,
+    cuts the job lifetimes into states and clips everything to the window."""
+
+    def __init__(self, tl: Timeline):
+        self.tl = tl
+        self.cpu_raw: list = []
+        self.cur = None                  # (start, name, level, job_id) of the processor holder
+        self.task_open: dict = {}
+        self.rupt_open: dict = {}
+        self.life: dict = {}
+        self.sleeps: dict = {}
+        self.sleep_open: dict = {}
+        self.pool_open: dict = {}
+        self.counters = {"coresets": [], "vacs": [], "tasks": [], "tloss_pct": [], "throttle_pct": []}
+        self.last_test: dict = {}
+
+    def read(self, records) -> None:
+        handlers, tl = self.HANDLERS, self.tl
+        for rec in records:
+            tick, kind, name, _ = rec
+            f = fields_of(rec)
+            handler = handlers.get(kind)
+            if handler is not None:
+                handler(self, tick, name, f)
+            if kind in INSTANT_KINDS:
+                tl.instants.append((tick, kind, name, f))
+
+    # --- one handler per kind ----------------------------------------------------------------
+    def hold(self, tick, name, f):
+        cur = self.cur
+        if cur is not None and tick > cur[0]:
+            self.cpu_raw.append((cur[0], tick, cur[1], cur[2], cur[3]))
+        self.cur = (tick, name, f.get("level"), f.get("job_id", -1))
+
+    def task_run(self, tick, name, f):
+        self.task_open[(name, f.get("task_id"))] = tick
+
+    def task_end(self, tick, name, f):
+        key = (name, f.get("task_id"))
+        if key not in self.task_open:  # tolerate a missing task_id match
+            key = next((k for k in self.task_open if k[0] == name), None)
+        if key is not None:
+            self.tl.tasks.setdefault(name, []).append((self.task_open.pop(key), tick))
+
+    def rupt(self, tick, name, f):
+        self.rupt_open[name] = tick
+
+    def rupt_end(self, tick, name, f):
+        if name in self.rupt_open:
+            self.tl.rupts.setdefault(name, []).append((self.rupt_open.pop(name), tick))
+
+    def job_new(self, tick, name, f):
+        tl, life, pool_open = self.tl, self.life, self.pool_open
+        jid = f.get("job_id")
+        life[jid] = {"name": name, "born": tick, "died": None, "end_how": None,
+                     "coreset": f.get("coreset"), "vac": f.get("vac"), "prio": f.get("prio")}
+        tl.prio_changes.append({"tick": tick, "job_id": jid, "name": name, "old": None, "new": f.get("prio")})
+        # core sets move (CHANJOB swaps set 0 with the job's set), so a job is drawn in the
+        # lowest free *lane*: the lanes in use are the core sets in use
+        used = {k[1] for k in pool_open if k[0] == "coreset"}
+        lane = next(i for i in range(len(used) + 1) if i not in used)
+        pool_open[("coreset", lane, jid)] = tick
+        v = f.get("vac")
+        if v:
+            # VACs stay put; one given out again was released untraced (VACRLEAS): close it
+            for key in [k for k in pool_open if k[0] == "vac" and k[1] == v]:
+                s = pool_open.pop(key)
+                tl.vacs.setdefault(v, []).append((s, tick, life[key[2]]["name"], key[2]))
+            pool_open[("vac", v, jid)] = tick
+
+    def _job_gone(self, tick, name, f, how):
+        life = self.life
+        jid = f.get("job_id")
+        if jid in life and life[jid]["died"] is None:
+            life[jid]["died"] = tick
+            life[jid]["end_how"] = how
+            if jid in self.sleep_open:
+                self.sleeps.setdefault(jid, []).append((self.sleep_open.pop(jid), tick))
+            for key in [k for k in self.pool_open if k[2] == jid]:
+                s = self.pool_open.pop(key)
+                (self.tl.coresets if key[0] == "coreset" else self.tl.vacs).setdefault(key[1], []).append(
+                    (s, tick, life[jid]["name"], jid))
+
+    def job_end(self, tick, name, f):
+        self._job_gone(tick, name, f, "job_end")
+
+    def flush(self, tick, name, f):
+        self._job_gone(tick, name, f, "flush")
+
+    def sleep(self, tick, name, f):
+        self.sleep_open[f.get("job_id")] = tick
+
+    def wake(self, tick, name, f):
+        jid = f.get("job_id")
+        if jid in self.sleep_open:
+            self.sleeps.setdefault(jid, []).append((self.sleep_open.pop(jid), tick))
+
+    def prio(self, tick, name, f):
+        jid = f.get("job_id")
+        self.tl.prio_changes.append({"tick": tick, "job_id": jid,
+                                     "name": self.life.get(jid, {}).get("name", name),
+                                     "old": f.get("old"), "new": f.get("new")})
+        if jid in self.life:
+            self.life[jid]["prio"] = f.get("new")
+
+    def pools(self, tick, name, f):
+        for k in ("coresets", "vacs", "tasks"):
+            self.counters[k].append((tick, f.get(k)))
+
+    def tloss(self, tick, name, f):
+        self.counters["tloss_pct"].append((tick, 100.0 * float(f.get("fraction") or 0.0)))
+
+    def throttle(self, tick, name, f):
+        self.counters["throttle_pct"].append((tick, f.get("fc_pct")))
+
+    def p66_test(self, tick, name, f):
+        p = {"tick": tick, "job_id": f.get("job_id"), "elapsed_cs": f.get("elapsed_cs"),
+             "ok": bool(f.get("ok")), "omitted": False, "alarm": False, "old_cntthrot": None}
+        self.tl.passes.append(p)
+        self.last_test[f.get("job_id")] = p
+
+    def omission(self, tick, name, f):
+        p = self.last_test.get(f.get("job_id"))
+        if p is None or p["omitted"]:
+            p = {"tick": tick, "job_id": f.get("job_id"), "elapsed_cs": None, "ok": False,
+                 "omitted": False, "alarm": False, "old_cntthrot": None}
+            self.tl.passes.append(p)
+        p["omitted"] = True
+        p["alarm"] = bool(f.get("alarm"))
+        p["old_cntthrot"] = f.get("old_cntthrot")
+
+    HANDLERS = {"hold": hold, "task_run": task_run, "task_end": task_end, "rupt": rupt, "rupt_end": rupt_end,
+                "job_new": job_new, "job_end": job_end, "flush": flush, "sleep": sleep, "wake": wake,
+                "prio": prio, "pools": pools, "tloss": tloss, "throttle": throttle, "p66_test": p66_test,
+                "omission": omission}
+
+    # --- the end of the trace ----------------------------------------------------------------
+    def finish(self) -> Timeline:
+        self._close_open(self.tl.end_tick)
+        self._job_states(self.tl.end_tick)
+        self._clip_to_window()
+        return self.tl
+
+    def _close_open(self, end: int) -> None:
+        tl, cur = self.tl, self.cur
+        if cur is not None and end > cur[0]:
+            self.cpu_raw.append((cur[0], end, cur[1], cur[2], cur[3]))
+        for (name, _), s in self.task_open.items():
+            tl.tasks.setdefault(name, []).append((s, end))
+        for name, s in self.rupt_open.items():
+            tl.rupts.setdefault(name, []).append((s, end))
+        for key, s in self.pool_open.items():
+            jid = key[2]
+            (tl.coresets if key[0] == "coreset" else tl.vacs).setdefault(key[1], []).append(
+                (s, end, self.life[jid]["name"], jid))
+        for jid, s in self.sleep_open.items():
+            self.sleeps.setdefault(jid, []).append((s, end))
+
+    def _job_states(self, end: int) -> None:
+        """Job state segments: run (from the CPU track), sleep, and ready for the rest of the lifetime."""
+        tl, cpu_raw = self.tl, self.cpu_raw
+        running: dict = {}
+        for s, e, name, level, jid in cpu_raw:
+            if cpu_class(name, level) == "job" and jid is not None and jid != -1:
+                running.setdefault(jid, []).append((s, e))
+        for jid, info in self.life.items():
+            born, died = info["born"], info["died"] if info["died"] is not None else end
+            marks = [(s, e, "run") for s, e in running.get(jid, [])]
+            marks += [(s, e, "sleep") for s, e in self.sleeps.get(jid, [])]
+            marks.sort()
+            segs, t = [], born
+            for s, e, st in marks:
+                s, e = max(s, t), min(e, died)
+                if e <= s:
+                    continue
+                if s > t:
+                    segs.append((t, s, "ready", jid))
+                segs.append((s, e, st, jid))
+                t = e
+            if died > t:
+                segs.append((t, died, "ready", jid))
+            tl.jobs.setdefault(info["name"], []).extend(segs)
+        # jobs running without a job_new record (e.g. the trace started later): run segments only
+        for jid, ivs in running.items():
+            if jid not in self.life:
+                nm = next((c[2] for c in cpu_raw if c[4] == jid), f"job{jid}")
+                tl.jobs.setdefault(nm, []).extend((s, e, "run", jid) for s, e in ivs)
+        tl.job_info = self.life
+
+    def _clip_to_window(self) -> None:
+        tl = self.tl
+        t0, t1 = tl.t0, tl.t1
+        tl.cpu = [c for c in (_clip(iv, t0, t1) for iv in self.cpu_raw) if c]
+        for d in (tl.jobs, tl.tasks, tl.rupts, tl.coresets, tl.vacs):
+            for k in list(d):
+                d[k] = sorted(c for c in (_clip(iv, t0, t1) for iv in d[k]) if c)
+                if not d[k]:
+                    del d[k]
+        tl.instants = [i for i in tl.instants if t0 <= i[0] <= t1]
+        tl.passes = [p for p in tl.passes if t0 <= p["tick"] <= t1]
+        tl.prio_changes = [p for p in tl.prio_changes if t0 <= p["tick"] <= t1]
+        for k, series in self.counters.items():
+            before = [v for t, v in series if t < t0]
+            inside = [(t, v) for t, v in series if t0 <= t <= t1]
+            if before and (not inside or inside[0][0] > t0):
+                inside.insert(0, (t0, before[-1]))
+            if inside:
+                tl.counters[k] = inside
 
 
 def build(records, t_from: int | None = None, t_to: int | None = None) -> Timeline:
@@ -86,174 +300,9 @@ def build(records, t_from: int | None = None, t_to: int | None = None) -> Timeli
     t1 = end if t_to is None else min(t_to, end) if end else t_to
     if t1 < t0:
         t1 = t0
-    tl = Timeline(t0, t1, end_tick=end)
-
-    cpu_raw = []
-    cur = None  # (start, name, level, job_id)
-    task_open: dict = {}
-    rupt_open: dict = {}
-    life: dict = {}
-    sleeps: dict = {}
-    sleep_open: dict = {}
-    pool_open: dict = {}
-    counters = {"coresets": [], "vacs": [], "tasks": [], "tloss_pct": [], "throttle_pct": []}
-    last_test: dict = {}
-    for rec in records:
-        tick, kind, name, _ = rec
-        f = fields_of(rec)
-        if kind == "hold":
-            if cur is not None and tick > cur[0]:
-                cpu_raw.append((cur[0], tick, cur[1], cur[2], cur[3]))
-            cur = (tick, name, f.get("level"), f.get("job_id", -1))
-        elif kind == "task_run":
-            task_open[(name, f.get("task_id"))] = tick
-        elif kind == "task_end":
-            key = (name, f.get("task_id"))
-            if key not in task_open:  # tolerate a missing task_id match
-                key = next((k for k in task_open if k[0] == name), None)
-            if key is not None:
-                tl.tasks.setdefault(name, []).append((task_open.pop(key), tick))
-        elif kind == "rupt":
-            rupt_open[name] = tick
-        elif kind == "rupt_end":
-            if name in rupt_open:
-                tl.rupts.setdefault(name, []).append((rupt_open.pop(name), tick))
-        elif kind == "job_new":
-            jid = f.get("job_id")
-            life[jid] = {"name": name, "born": tick, "died": None, "end_how": None,
-                         "coreset": f.get("coreset"), "vac": f.get("vac"), "prio": f.get("prio")}
-            tl.prio_changes.append({"tick": tick, "job_id": jid, "name": name, "old": None,
-                                    "new": f.get("prio")})
-            # core sets move (CHANJOB swaps set 0 with the job's set), so a job is drawn in the
-            # lowest free *lane*: the lanes in use are the core sets in use
-            used = {k[1] for k in pool_open if k[0] == "coreset"}
-            lane = next(i for i in range(len(used) + 1) if i not in used)
-            pool_open[("coreset", lane, jid)] = tick
-            v = f.get("vac")
-            if v:
-                # VACs stay put; one given out again was released untraced (VACRLEAS): close it
-                for key in [k for k in pool_open if k[0] == "vac" and k[1] == v]:
-                    s = pool_open.pop(key)
-                    tl.vacs.setdefault(v, []).append((s, tick, life[key[2]]["name"], key[2]))
-                pool_open[("vac", v, jid)] = tick
-        elif kind in ("job_end", "flush"):
-            jid = f.get("job_id")
-            if jid in life and life[jid]["died"] is None:
-                life[jid]["died"] = tick
-                life[jid]["end_how"] = kind
-                if jid in sleep_open:
-                    sleeps.setdefault(jid, []).append((sleep_open.pop(jid), tick))
-                for key in [k for k in pool_open if k[2] == jid]:
-                    s = pool_open.pop(key)
-                    (tl.coresets if key[0] == "coreset" else tl.vacs).setdefault(key[1], []).append(
-                        (s, tick, life[jid]["name"], jid))
-        elif kind == "sleep":
-            sleep_open[f.get("job_id")] = tick
-        elif kind == "wake":
-            jid = f.get("job_id")
-            if jid in sleep_open:
-                sleeps.setdefault(jid, []).append((sleep_open.pop(jid), tick))
-        elif kind == "prio":
-            jid = f.get("job_id")
-            tl.prio_changes.append({"tick": tick, "job_id": jid,
-                                    "name": life.get(jid, {}).get("name", name),
-                                    "old": f.get("old"), "new": f.get("new")})
-            if jid in life:
-                life[jid]["prio"] = f.get("new")
-        elif kind == "pools":
-            for k in ("coresets", "vacs", "tasks"):
-                counters[k].append((tick, f.get(k)))
-        elif kind == "tloss":
-            counters["tloss_pct"].append((tick, 100.0 * float(f.get("fraction") or 0.0)))
-        elif kind == "throttle":
-            counters["throttle_pct"].append((tick, f.get("fc_pct")))
-        elif kind == "p66_test":
-            p = {"tick": tick, "job_id": f.get("job_id"), "elapsed_cs": f.get("elapsed_cs"),
-                 "ok": bool(f.get("ok")), "omitted": False, "alarm": False, "old_cntthrot": None}
-            tl.passes.append(p)
-            last_test[f.get("job_id")] = p
-        elif kind == "omission":
-            p = last_test.get(f.get("job_id"))
-            if p is None or p["omitted"]:
-                p = {"tick": tick, "job_id": f.get("job_id"), "elapsed_cs": None, "ok": False,
-                     "omitted": False, "alarm": False, "old_cntthrot": None}
-                tl.passes.append(p)
-            p["omitted"] = True
-            p["alarm"] = bool(f.get("alarm"))
-            p["old_cntthrot"] = f.get("old_cntthrot")
-        if kind in INSTANT_KINDS:
-            tl.instants.append((tick, kind, name, f))
-    if cur is not None and end > cur[0]:
-        cpu_raw.append((cur[0], end, cur[1], cur[2], cur[3]))
-    for (name, _), s in task_open.items():
-        tl.tasks.setdefault(name, []).append((s, end))
-    for name, s in rupt_open.items():
-        tl.rupts.setdefault(name, []).append((s, end))
-    for key, s in pool_open.items():
-        jid = key[2]
-        (tl.coresets if key[0] == "coreset" else tl.vacs).setdefault(key[1], []).append(
-            (s, end, life[jid]["name"], jid))
-    for jid, s in sleep_open.items():
-        sleeps.setdefault(jid, []).append((s, end))
-
-    # job state segments: run (from the CPU track), sleep, and ready for the rest of the lifetime
-    running: dict = {}
-    for s, e, name, level, jid in cpu_raw:
-        if cpu_class(name, level) == "job" and jid is not None and jid != -1:
-            running.setdefault(jid, []).append((s, e))
-    for jid, info in life.items():
-        born, died = info["born"], info["died"] if info["died"] is not None else end
-        marks = [(s, e, "run") for s, e in running.get(jid, [])]
-        marks += [(s, e, "sleep") for s, e in sleeps.get(jid, [])]
-        marks.sort()
-        segs, t = [], born
-        for s, e, st in marks:
-            s, e = max(s, t), min(e, died)
-            if e <= s:
-                continue
-            if s > t:
-                segs.append((t, s, "ready", jid))
-            segs.append((s, e, st, jid))
-            t = e
-        if died > t:
-            segs.append((t, died, "ready", jid))
-        tl.jobs.setdefault(info["name"], []).extend(segs)
-    # jobs running without a job_new record (e.g. the trace started later): run segments only
-    for jid, ivs in running.items():
-        if jid not in life:
-            nm = next((c[2] for c in cpu_raw if c[4] == jid), f"job{jid}")
-            tl.jobs.setdefault(nm, []).extend((s, e, "run", jid) for s, e in ivs)
-    tl.job_info = life
-
-    # clip everything to the window
-    tl.cpu = [c for c in (_clip(iv, t0, t1) for iv in cpu_raw) if c]
-    for d in (tl.jobs, tl.tasks, tl.rupts, tl.coresets, tl.vacs):
-        for k in list(d):
-            d[k] = sorted(c for c in (_clip(iv, t0, t1) for iv in d[k]) if c)
-            if not d[k]:
-                del d[k]
-    tl.instants = [i for i in tl.instants if t0 <= i[0] <= t1]
-    tl.passes = [p for p in tl.passes if t0 <= p["tick"] <= t1]
-    tl.prio_changes = [p for p in tl.prio_changes if t0 <= p["tick"] <= t1]
-    for k, series in counters.items():
-        before = [v for t, v in series if t < t0]
-        inside = [(t, v) for t, v in series if t0 <= t <= t1]
-        if before and (not inside or inside[0][0] > t0):
-            inside.insert(0, (t0, before[-1]))
-        if inside:
-            tl.counters[k] = inside
-    return tl
-
-
-def finite(obj):
-    """`obj` with every NaN or infinite float replaced by None (JSON has no NaN)."""
-    if isinstance(obj, float):
-        return obj if obj == obj and obj not in (float("inf"), float("-inf")) else None
-    if isinstance(obj, dict):
-        return {k: finite(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [finite(v) for v in obj]
-    return obj
+    builder = _Builder(Timeline(t0, t1, end_tick=end))
+    builder.read(records)
+    return builder.finish()
 
 
 def first_seen_order(d: dict) -> list:

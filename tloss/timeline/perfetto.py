@@ -12,9 +12,12 @@ from __future__ import annotations
 
 import json
 
-from .model import Timeline, cpu_class, finite, first_seen_order
+from executive.clock import TICKS_PER_SECOND
 
-US_PER_TICK = 0.9765625  # 1e6 / 1_024_000
+from ..results import finite
+from .model import Timeline, cpu_class, first_seen_order
+
+US_PER_TICK = 1_000_000 / TICKS_PER_SECOND  # 0.9765625, exact in binary
 PID = 1
 TID_CPU, TID_P66, TID_PRIO = 1, 2, 3
 
@@ -23,24 +26,45 @@ def us(tick: int) -> float:
     return tick * US_PER_TICK
 
 
-def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
-    ev: list[dict] = [{"ph": "M", "pid": PID, "tid": 0, "name": "process_name", "args": {"name": "LGC"}}]
+def _prio_label(name, f) -> str:
+    if isinstance(f.get("old"), int) and isinstance(f.get("new"), int):
+        return f"{name} {f.get('old', 0):o}->{f.get('new', 0):o}"
+    return f"{name} PRIOCHNG"
+
+
+INSTANTS = {
+    "alarm": ("g", TID_CPU, lambda name, f: f"ALARM {name}"),
+    "restart": ("g", TID_CPU, lambda name, f: "RESTART"),
+    "touchdown": ("g", TID_CPU, lambda name, f: "TOUCHDOWN"),
+    "dap_bailout": ("g", TID_CPU, lambda name, f: "DAP BAILOUT"),
+    "omission": ("t", TID_P66, lambda name, f: "OMISSION" + (" 01466" if f.get("alarm") else "")),
+    "piptime": ("t", TID_P66, lambda name, f: "PIPTIME"),
+    "p66_test": ("t", TID_P66, lambda name, f: "2LATE466 ok" if f.get("ok") else "2LATE466 late"),
+    "prio": ("t", TID_PRIO, _prio_label),
+}
+"""Instant events per trace kind: scope ('g' global, 't' thread), track and label."""
+COUNTERS = {"pools": ("coresets", "vacs", "tasks"), "TLOSS %": ("tloss_pct",), "throttle %": ("throttle_pct",)}
+"""Counter tracks and the timeline counter series each shows."""
+
+
+def _tracks(tl: Timeline) -> tuple[list, dict]:
+    """The thread tracks in display order and the tid of each (kind, key)."""
     tracks: list[tuple[int, str]] = [(TID_CPU, "CPU"), (TID_P66, "P66"), (TID_PRIO, "PRIOCHNG")]
+    tids: dict = {}
     tid = 10
-    rupt_tid, task_tid, job_tid, cs_tid, vac_tid = {}, {}, {}, {}, {}
-    for v in sorted(tl.rupts):
-        rupt_tid[v] = tid; tracks.append((tid, f"RUPT {v}")); tid += 1
-    for n in first_seen_order(tl.tasks):
-        task_tid[n] = tid; tracks.append((tid, f"TASK {n}")); tid += 1
-    for n in first_seen_order(tl.jobs):
-        job_tid[n] = tid; tracks.append((tid, f"JOB {n}")); tid += 1
-    for i in sorted(tl.coresets):
-        cs_tid[i] = tid; tracks.append((tid, f"core set lane {i}")); tid += 1
-    for i in sorted(tl.vacs):
-        vac_tid[i] = tid; tracks.append((tid, f"VAC {i}")); tid += 1
-    for order, (t, name) in enumerate(tracks):
-        ev.append({"ph": "M", "pid": PID, "tid": t, "name": "thread_name", "args": {"name": name}})
-        ev.append({"ph": "M", "pid": PID, "tid": t, "name": "thread_sort_index", "args": {"sort_index": order}})
+    for kind, keys, label in (("rupt", sorted(tl.rupts), "RUPT {}"), ("task", first_seen_order(tl.tasks), "TASK {}"),
+                              ("job", first_seen_order(tl.jobs), "JOB {}"),
+                              ("coreset", sorted(tl.coresets), "core set lane {}"), ("vac", sorted(tl.vacs), "VAC {}")):
+        for k in keys:
+            tids[(kind, k)] = tid
+            tracks.append((tid, label.format(k)))
+            tid += 1
+    return tracks, tids
+
+
+def _slices(tl: Timeline, tids: dict) -> list[dict]:
+    """Complete 'X' slices: CPU holders, interrupts, tasks, running jobs, core-set and VAC holders."""
+    ev: list[dict] = []
 
     def X(t, s, e, name, cat, args=None):
         if e > s:
@@ -53,26 +77,31 @@ def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
         X(TID_CPU, s, e, name, cpu_class(name, level), {"level": level, "job_id": jid})
     for v, ivs in tl.rupts.items():
         for s, e in ivs:
-            X(rupt_tid[v], s, e, v, "rupt")
+            X(tids[("rupt", v)], s, e, v, "rupt")
     for n, ivs in tl.tasks.items():
         for s, e in ivs:
-            X(task_tid[n], s, e, n, "task")
+            X(tids[("task", n)], s, e, n, "task")
     for n, segs in tl.jobs.items():
         for s, e, st, jid in segs:
             if st == "run":
-                X(job_tid[n], s, e, n, "job", {"job_id": jid})
-    for d, tids in ((tl.coresets, cs_tid), (tl.vacs, vac_tid)):
+                X(tids[("job", n)], s, e, n, "job", {"job_id": jid})
+    for d, kind in ((tl.coresets, "coreset"), (tl.vacs, "vac")):
         for i, ivs in d.items():
             for s, e, n, jid in ivs:
-                X(tids[i], s, e, n, "pool", {"job_id": jid})
-    # job lifetimes (async; they may overlap each other)
+                X(tids[(kind, i)], s, e, n, "pool", {"job_id": jid})
+    return ev
+
+
+def _lifetimes(tl: Timeline, tids: dict) -> list[dict]:
+    """Async 'b'/'e' events: each job instance's lifetime with its sleeps nested (they may overlap)."""
+    ev: list[dict] = []
     for n, segs in tl.jobs.items():
         by: dict = {}
         for s, e, st, jid in segs:
             by.setdefault(jid, []).append((s, e, st))
         for jid, ss in by.items():
             info = tl.job_info.get(jid, {})
-            base = {"pid": PID, "tid": job_tid[n], "cat": "job", "id": f"job{jid}"}
+            base = {"pid": PID, "tid": tids[("job", n)], "cat": "job", "id": f"job{jid}"}
             ev.append({**base, "ph": "b", "ts": us(ss[0][0]), "name": f"{n} #{jid}",
                        "args": {"coreset": info.get("coreset"), "vac": info.get("vac"),
                                 "prio": oct(info["prio"]) if isinstance(info.get("prio"), int) else None}})
@@ -81,30 +110,24 @@ def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
                     ev.append({**base, "ph": "b", "ts": us(s), "name": "sleep"})
                     ev.append({**base, "ph": "e", "ts": us(e), "name": "sleep"})
             ev.append({**base, "ph": "e", "ts": us(ss[-1][1]), "name": f"{n} #{jid}"})
+    return ev
+
+
+def _instants(tl: Timeline) -> list[dict]:
+    ev: list[dict] = []
     for t, kind, name, f in tl.instants:
-        args = {k: (list(v) if isinstance(v, tuple) else v) for k, v in f.items()}
-        if kind in ("alarm", "restart", "touchdown", "dap_bailout"):
-            label = {"alarm": f"ALARM {name}", "restart": "RESTART", "touchdown": "TOUCHDOWN",
-                     "dap_bailout": "DAP BAILOUT"}[kind]
-            ev.append({"ph": "i", "s": "g", "pid": PID, "tid": TID_CPU, "ts": us(t), "name": label,
+        if kind in INSTANTS:
+            scope, tid, label = INSTANTS[kind]
+            args = {k: (list(v) if isinstance(v, tuple) else v) for k, v in f.items()}
+            ev.append({"ph": "i", "s": scope, "pid": PID, "tid": tid, "ts": us(t), "name": label(name, f),
                        "cat": kind, "args": args})
-        elif kind in ("omission", "piptime", "p66_test"):
-            if kind == "p66_test":
-                label = "2LATE466 ok" if f.get("ok") else "2LATE466 late"
-            else:
-                label = "OMISSION" + (" 01466" if f.get("alarm") else "") if kind == "omission" else "PIPTIME"
-            ev.append({"ph": "i", "s": "t", "pid": PID, "tid": TID_P66, "ts": us(t), "name": label,
-                       "cat": kind, "args": args})
-        elif kind == "prio":
-            ev.append({"ph": "i", "s": "t", "pid": PID, "tid": TID_PRIO, "ts": us(t),
-                       "name": f"{name} {f.get('old', 0):o}->{f.get('new', 0):o}"
-                       if isinstance(f.get("old"), int) and isinstance(f.get("new"), int) else f"{name} PRIOCHNG",
-                       "cat": "prio", "args": args})
-    series = {"pools": ("coresets", "vacs", "tasks"), "TLOSS %": ("tloss_pct",), "throttle %": ("throttle_pct",)}
-    for cname, keys in series.items():
+    return ev
+
+
+def _counters(tl: Timeline) -> list[dict]:
+    ev: list[dict] = []
+    for cname, keys in COUNTERS.items():
         pts = sorted({t for k in keys for t, _ in tl.counters.get(k, [])})
-        if not pts:
-            continue
         cur = {}
         idx = {k: 0 for k in keys}
         for t in pts:
@@ -118,10 +141,20 @@ def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
     return ev
 
 
+def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
+    """The Chrome Trace Events of a timeline: metadata, slices, lifetimes, instants, counters."""
+    ev: list[dict] = [{"ph": "M", "pid": PID, "tid": 0, "name": "process_name", "args": {"name": "LGC"}}]
+    tracks, tids = _tracks(tl)
+    for order, (t, name) in enumerate(tracks):
+        ev.append({"ph": "M", "pid": PID, "tid": t, "name": "thread_name", "args": {"name": name}})
+        ev.append({"ph": "M", "pid": PID, "tid": t, "name": "thread_sort_index", "args": {"sort_index": order}})
+    return ev + _slices(tl, tids) + _lifetimes(tl, tids) + _instants(tl) + _counters(tl)
+
+
 def render(tl: Timeline, meta: dict | None = None) -> str:
     doc = {"traceEvents": events(tl, meta), "displayTimeUnit": "ms",
            "otherData": {"generator": "lgc-tloss", **(meta or {}),
-                         "window_s": [tl.t0 / 1_024_000, tl.t1 / 1_024_000]}}
+                         "window_s": [tl.t0 / TICKS_PER_SECOND, tl.t1 / TICKS_PER_SECOND]}}
     return json.dumps(finite(doc), separators=(",", ":"), sort_keys=True, allow_nan=False) + "\n"
 
 

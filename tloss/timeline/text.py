@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import math
 
-from .model import TICKS_PER_S, Timeline, cpu_class, first_seen_order
+from executive.clock import TICKS_PER_SECOND
+
+from .model import Timeline, cpu_class, first_seen_order
 
 LABEL_W = 16
 WIDTH = 100
@@ -73,18 +75,25 @@ def _line(label, strip):
     return f"{label[:LABEL_W]:<{LABEL_W}} |{strip}|"
 
 
-def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
-    n = max(1, min(max(10, width - LABEL_W - 4), tl.t1 - tl.t0))  # never a column under one tick
-    edges = _buckets(tl.t0, tl.t1, n)
-    col_ticks = max(1, (tl.t1 - tl.t0) / n)
-    lines = []
-    if title:
-        lines.append(title[:width])
-    s0, s1 = tl.t0 / TICKS_PER_S, tl.t1 / TICKS_PER_S
+EVENT_MARKS = {"restart": "R", "alarm": "A", "omission": "O", "touchdown": "T"}
+"""The 'events' row: the letter of each instant kind shown there."""
+CPU_LETTERS = {"rupt": "I", "task": "T", "dap": "D", "exec": "E", "job": "J", "idle": "."}
+NOTE_DETAILS = {
+    "alarm": lambda f: f" ({f.get('how')})",
+    "omission": lambda f: f" job {f.get('job_id')} CNTTHROT {f.get('old_cntthrot')}"
+                          + (" -> 01466" if f.get("alarm") else ""),
+    "touchdown": lambda f: f" vz {f.get('vz_mps')} m/s vh {f.get('vh_mps')} m/s tilt {f.get('tilt_deg')} deg",
+    "restart": lambda f: "",
+}
+"""The notable instants listed under the chart, and what each kind's line adds to tick, kind and name."""
+NOTES_SHOWN = 30
+
+
+def _axis_lines(tl: Timeline, n: int, col_ticks: float, width: int) -> list[str]:
+    s0, s1 = tl.t0 / TICKS_PER_SECOND, tl.t1 / TICKS_PER_SECOND
     span = max(s1 - s0, 1e-9)
     dec = max(2, min(7, 1 - math.floor(math.log10(span / 4))))
-    lines.append(f"{s0:.{dec}f} s to {s1:.{dec}f} s, {col_ticks / TICKS_PER_S * 1e6:.1f} us per column"[:width])
-    # time axis
+    lines = [f"{s0:.{dec}f} s to {s1:.{dec}f} s, {col_ticks / TICKS_PER_SECOND * 1e6:.1f} us per column"[:width]]
     axis = [" "] * n
     labels = [" "] * n
     for frac in (0, 0.25, 0.5, 0.75):
@@ -97,24 +106,19 @@ def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
     axis[n - 1] = "+"
     lines.append(_line("t", "".join(labels)))
     lines.append(_line("", "".join(axis).replace(" ", "-")))
+    return lines
 
-    ev = []
-    for t, kind, name, f in tl.instants:
-        if kind == "restart":
-            ev.append((t, "R"))
-        elif kind == "alarm":
-            ev.append((t, "A"))
-        elif kind == "omission":
-            ev.append((t, "O"))
-        elif kind == "touchdown":
-            ev.append((t, "T"))
-    lines.append(_line("events", _mark_row(ev, edges, "RAOT ")))
+
+def _instant_lines(tl: Timeline, edges) -> list[str]:
+    ev = [(t, EVENT_MARKS[kind]) for t, kind, _, _ in tl.instants if kind in EVENT_MARKS]
     pm = [(p["tick"], "!" if p["alarm"] else "X" if p["omitted"] else "o") for p in tl.passes]
-    lines.append(_line("P66 passes", _mark_row(pm, edges, "!Xo ")))
     pip = [(t, "|") for t, kind, _, _ in tl.instants if kind == "piptime"]
-    lines.append(_line("PIPTIME", _mark_row(pip, edges, "| ")))
+    return [_line("events", _mark_row(ev, edges, "RAOT ")),
+            _line("P66 passes", _mark_row(pm, edges, "!Xo ")),
+            _line("PIPTIME", _mark_row(pip, edges, "| "))]
 
-    letters = {"rupt": "I", "task": "T", "dap": "D", "exec": "E", "job": "J", "idle": "."}
+
+def _cpu_lines(tl: Timeline, edges) -> list[str]:
     occ = _occupancy(tl.cpu, edges, key=lambda iv: cpu_class(iv[2], iv[3]))
     cpu_row, busy_row = [], []
     for i, d in enumerate(occ):
@@ -126,51 +130,63 @@ def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
         busy = sum(v for k, v in d.items() if k != "idle")
         non_idle = {k: v for k, v in d.items() if k != "idle"}
         top = max(non_idle, key=lambda k: (non_idle[k], k)) if busy * 2 >= sum(d.values()) and non_idle else "idle"
-        cpu_row.append(letters[top])
+        cpu_row.append(CPU_LETTERS[top])
         frac = busy / width_i
         busy_row.append("#" if frac >= 0.999 else str(min(9, int(frac * 10))))
-    lines.append(_line("CPU", "".join(cpu_row)))
-    lines.append(_line("CPU busy", "".join(busy_row)))
+    return [_line("CPU", "".join(cpu_row)), _line("CPU busy", "".join(busy_row))]
 
+
+def _job_char(d: dict, w: int) -> str:
+    if d.get("run"):
+        return "#" if d["run"] * 2 >= w else "+"
+    if d.get("ready"):
+        return "-"
+    if d.get("sleep"):
+        return "z"
+    return " "
+
+
+def _track_lines(tl: Timeline, edges) -> list[str]:
     def ran_row(ivs):
-        o = _occupancy(ivs, edges)
-        return "".join("|" if v > 0 else " " for v in o)
+        return "".join("|" if v > 0 else " " for v in _occupancy(ivs, edges))
 
-    for v in sorted(tl.rupts):
-        lines.append(_line(f"RUPT {v}", ran_row(tl.rupts[v])))
-    for name in first_seen_order(tl.tasks):
-        lines.append(_line(f"TASK {name}", ran_row(tl.tasks[name])))
+    lines = [_line(f"RUPT {v}", ran_row(tl.rupts[v])) for v in sorted(tl.rupts)]
+    lines += [_line(f"TASK {name}", ran_row(tl.tasks[name])) for name in first_seen_order(tl.tasks)]
     for name in first_seen_order(tl.jobs):
         o = _occupancy(tl.jobs[name], edges, key=lambda iv: iv[2])
-        row = []
-        for i, d in enumerate(o):
-            w = max(1, edges[i + 1] - edges[i])
-            if d.get("run"):
-                row.append("#" if d["run"] * 2 >= w else "+")
-            elif d.get("ready"):
-                row.append("-")
-            elif d.get("sleep"):
-                row.append("z")
-            else:
-                row.append(" ")
-        lines.append(_line(name, "".join(row)))
-    lines.append("")
-    lines.append("legend: events R restart A alarm O omission T touchdown | P66 o ok X omitted "
-                 "! omitted+01466"[:width])
-    lines.append("CPU I interrupt T task D DAP E Executive J job . idle | busy 0-9 tenths # full"[:width])
-    lines.append("jobs # running + partly running - ready z sleeping | rupt/task | ran"[:width])
-    notable = [(t, k, n, f) for t, k, n, f in tl.instants if k in ("alarm", "omission", "restart", "touchdown")]
-    if notable:
-        lines.append("")
-    for t, kind, name, f in notable[:30]:
-        s = f"{t / TICKS_PER_S:10.4f} s  {kind:<9} {name}"
-        if kind == "alarm":
-            s += f" ({f.get('how')})"
-        elif kind == "omission":
-            s += f" job {f.get('job_id')} CNTTHROT {f.get('old_cntthrot')}" + (" -> 01466" if f.get("alarm") else "")
-        elif kind == "touchdown":
-            s += f" vz {f.get('vz_mps')} m/s vh {f.get('vh_mps')} m/s tilt {f.get('tilt_deg')} deg"
-        lines.append(s[:width])
-    if len(notable) > 30:
-        lines.append(f"... and {len(notable) - 30} more")
+        lines.append(_line(name, "".join(_job_char(d, max(1, edges[i + 1] - edges[i])) for i, d in enumerate(o))))
+    return lines
+
+
+def _legend_lines(width: int) -> list[str]:
+    return ["",
+            "legend: events R restart A alarm O omission T touchdown | P66 o ok X omitted "
+            "! omitted+01466"[:width],
+            "CPU I interrupt T task D DAP E Executive J job . idle | busy 0-9 tenths # full"[:width],
+            "jobs # running + partly running - ready z sleeping | rupt/task | ran"[:width]]
+
+
+def _note_lines(tl: Timeline, width: int) -> list[str]:
+    notable = [(t, k, n, f) for t, k, n, f in tl.instants if k in NOTE_DETAILS]
+    lines = [""] if notable else []
+    for t, kind, name, f in notable[:NOTES_SHOWN]:
+        lines.append((f"{t / TICKS_PER_SECOND:10.4f} s  {kind:<9} {name}" + NOTE_DETAILS[kind](f))[:width])
+    if len(notable) > NOTES_SHOWN:
+        lines.append(f"... and {len(notable) - NOTES_SHOWN} more")
+    return lines
+
+
+def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
+    """The timeline as text: title, time axis, instants, CPU, one row per interrupt, task and job,
+    legend and the notable instants."""
+    n = max(1, min(max(10, width - LABEL_W - 4), tl.t1 - tl.t0))  # never a column under one tick
+    edges = _buckets(tl.t0, tl.t1, n)
+    col_ticks = max(1, (tl.t1 - tl.t0) / n)
+    lines = [title[:width]] if title else []
+    lines += _axis_lines(tl, n, col_ticks, width)
+    lines += _instant_lines(tl, edges)
+    lines += _cpu_lines(tl, edges)
+    lines += _track_lines(tl, edges)
+    lines += _legend_lines(width)
+    lines += _note_lines(tl, width)
     return "\n".join(l.rstrip() for l in lines) + "\n"
