@@ -15,11 +15,13 @@ Records come out in non-decreasing tick order.  Two classes of record exist:
   tracing is on.  With it off, the emit sites cost one attribute test each.
 
 A trace can be kept in memory (``records``) and/or streamed to a sink (a callable taking one
-record), which is how long runs keep bounded memory (see ``tloss.tracefile``).
+record), which is how long runs keep bounded memory (see ``executive.tracefile``).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+__all__ = ["Kind", "KINDS", "SUMMARY_KINDS", "RESERVED_KINDS", "Trace", "as_dict"]
 
 
 @dataclass(frozen=True)
@@ -61,7 +63,6 @@ _K = [
     Kind("vacrleas", ("job_id",), True,
          "VACRLEAS (Luminary 173 on): the job gave its VAC back and is a NOVAC job from now on"),
     Kind("pools", ("coresets", "vacs", "tasks"), False, "pool occupancy after a change"),
-    Kind("idle", ("ticks",), False, "DUMMYJOB ran for `ticks` of processor time (emitted when it ends)"),
     # --- waitlist --------------------------------------------------------------------------------
     Kind("task_sched", ("task_id", "due", "delay_cs"), True,
          "WAITLIST/TWIDDLE/VARDELAY/FIXDELAY: task `name` due at tick `due`"),
@@ -102,6 +103,9 @@ _K = [
 
 KINDS: dict[str, Kind] = {k.name: k for k in _K}
 SUMMARY_KINDS = frozenset(k.name for k in _K if k.summary)
+RESERVED_KINDS: frozenset[str] = frozenset()
+"""Kinds declared for readers although nothing emits them yet (each with the reason in its doc);
+every other kind has an emit site (tests/executive/test_tracefile.py checks both ways)."""
 
 
 class Trace:

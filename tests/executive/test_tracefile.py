@@ -123,3 +123,33 @@ def test_missing_and_binary_files(tmp_path):
         load_trace(b)
     with pytest.raises(TraceFileError, match="cannot read"):
         load_trace(tmp_path)
+
+
+def _emitted_kinds() -> dict[str, list[str]]:
+    """Every ``<trace>.emit(tick, "<kind>", ...)`` in the packages: kind -> where (file:line)."""
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    found: dict[str, list[str]] = {}
+    for pkg in ("executive", "jobs", "tasks", "guidance", "tloss"):
+        for path in sorted((root / pkg).rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+                if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "emit"
+                        and len(node.args) >= 2 and isinstance(node.args[1], ast.Constant)
+                        and isinstance(node.args[1].value, str)):
+                    found.setdefault(node.args[1].value, []).append(f"{path.relative_to(root)}:{node.lineno}")
+    return found
+
+
+def test_every_declared_kind_is_emitted_or_reserved():
+    from executive.trace import KINDS, RESERVED_KINDS
+
+    emitted = _emitted_kinds()
+    assert len(emitted) > 30                               # the scan sees the emit sites
+    never = set(KINDS) - set(emitted) - RESERVED_KINDS
+    assert not never, f"declared but never emitted (remove them or list them in RESERVED_KINDS): {sorted(never)}"
+    undeclared = set(emitted) - set(KINDS)
+    assert not undeclared, {k: emitted[k] for k in undeclared}
+    assert not RESERVED_KINDS & set(emitted), "a reserved kind is emitted: drop it from RESERVED_KINDS"
+    assert "idle" not in KINDS                             # DUMMYJOB time is the account's idle total
