@@ -406,6 +406,7 @@ def cmd_programs(args) -> int:
 # --- the parser ----------------------------------------------------------------------------------
 
 def build_parser() -> Parser:
+    """The `tloss` parser: one sub-command per ``_add_*`` function (and tloss.check's `check`)."""
     p = Parser(prog="tloss", formatter_class=Formatter,
                description="Apollo LM Guidance Computer emulator: time loss (TLOSS) studies of P66.",
                epilog="examples:\n  tloss run --json\n  tloss sweep\n"
@@ -416,6 +417,15 @@ def build_parser() -> Parser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
 
+    _add_run(sub)
+    _add_sweep(sub)
+    _add_timeline(sub)
+    _add_listings(sub)
+    add_check_parser(sub)
+    return p
+
+
+def _add_run(sub) -> None:
     r = sub.add_parser("run", help="run one descent and print its summary", formatter_class=Formatter,
                        description="Run one scenario and print its summary.",
                        epilog="examples:\n  tloss run\n  tloss run --tloss 25 --json\n"
@@ -428,6 +438,8 @@ def build_parser() -> Parser:
     r.set_defaults(func=cmd_run)
     add_run_check_option(r)
 
+
+def _add_sweep(sub) -> None:
     s = sub.add_parser("sweep", help="run a TLOSS sweep and print the regime table",
                        formatter_class=Formatter,
                        description="Run a scenario over a TLOSS grid (and seeds), in parallel, into an\n"
@@ -462,6 +474,8 @@ def build_parser() -> Parser:
     s.add_argument("--json", action="store_true", help="print the regime as one JSON object instead")
     s.set_defaults(func=cmd_sweep)
 
+
+def _add_timeline(sub) -> None:
     t = sub.add_parser("timeline", help="render one run's timeline (text, perfetto, vcd, csv, html)",
                        formatter_class=Formatter,
                        description="Run one scenario with the detailed trace and render the interval.",
@@ -482,6 +496,8 @@ def build_parser() -> Parser:
                         "instead of running a scenario")
     t.set_defaults(func=cmd_timeline)
 
+
+def _add_listings(sub) -> None:
     sc = sub.add_parser("scenarios", help="list the built-in scenarios",
                         description="List the built-in scenarios, one a line.",
                         epilog="example:\n  tloss scenarios", formatter_class=Formatter)
@@ -490,8 +506,6 @@ def build_parser() -> Parser:
                         description="List the program revisions, one a line.",
                         epilog="example:\n  tloss programs", formatter_class=Formatter)
     pr.set_defaults(func=cmd_programs)
-    add_check_parser(sub)
-    return p
 
 
 def main(argv=None) -> int:
