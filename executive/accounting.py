@@ -86,10 +86,9 @@ class Accounting:
                 (3, "EXEC", self.exec_ticks - self._window_exec),
                 (4, "DUMMYJOB", self.idle_ticks - self._window_idle)]
         rows += [(level, name, ticks) for (level, name), ticks in ledger.items()]
-        emit = self.trace.emit
         for level, name, ticks in sorted(rows):
             if ticks:
-                emit(now, "cpu", name, level, ticks, start, now)
+                self.trace.emit(now, "cpu", name, level, ticks, start, now)
         self._ledger = {}
         self._window_start = now
         self._window_p = p
