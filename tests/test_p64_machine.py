@@ -1,6 +1,7 @@
 """P64 on the machine (jobs/p64.py): high gate -> automatic STARTP66 -> P66 -> touchdown."""
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from executive.trace import Trace
@@ -75,11 +76,30 @@ def test_v06n64_flashes_until_proceed_then_static():
     assert p2[0][3][0] in sleeps2 and not any(r[3][0] in sleeps2 for r in p2[2:])
 
 
+def _site_and_touchdown(scenario):
+    """Summary, trace, the P64 site LAND (SM y, z: the horizontal axes at the site, x being up) as it
+    stood at the hand-over, and the LM's position at touchdown (the plant stops moving there)."""
+    tr = Trace(detail=False)
+    run = runner.Run(runner.build_config(scenario), tr)
+    s = run.execute()
+    return s, tr, np.array(run.fp.p64.st.land[1:], dtype=float), np.array(run.lm.r[1:], dtype=float)
+
+
 def test_redesignation_moves_the_touchdown():
-    s0, _ = _run(duration_s=150.0)
-    s1, tr = _run("apollo14-p64-redesig", duration_s=150.0)
+    s0, _, site0, td0 = _site_and_touchdown("apollo14-p64")
+    s1, tr, site1, td1 = _site_and_touchdown("apollo14-p64-redesig")
+    assert s0["touchdown"] is not None and s1["touchdown"] is not None
     assert s1["p64"]["handover_s"] is not None
-    assert [r for r in tr.records if r[1] == "crew" and r[2] == "lpd_click"]
+    assert len([r for r in tr.records if r[1] == "crew" and r[2] == "lpd_click"]) == 3
+    # six clicks were applied (2 x AZEACH = 2 deg at 40 s, 3 x ELEACH = 1/2 deg at 70 s, 1 x AZEACH at
+    # 100 s); at the slant ranges of P64 (kilometres at 40 s) one 2-deg click alone moves the site by
+    # well over 35 m per km, so the site moves by more than 100 m
+    assert np.linalg.norm(site1 - site0) > 100.0
+    # P64 re-targets the new site and hands P66 the same approach geometry relative to it, so the LM
+    # lands as far from the redesignated site as the nominal run does from its own: the touchdown
+    # moves with the site (15 m: the hand-over times differ by a few seconds of lunar rotation)
+    assert np.linalg.norm((td1 - site1) - (td0 - site0)) < 15.0
+    assert np.linalg.norm(td1 - td0) > 100.0
 
 
 @pytest.mark.parametrize("config", ["A", "C"])

@@ -1,6 +1,4 @@
 """Closed loop with ideal timing (guidance/ideal.py) on the plant."""
-import time
-
 import pytest
 
 from guidance.ideal import run_p66
@@ -13,9 +11,7 @@ def _settled(tr, t_from):
 
 
 def test_auto_p66_lands_nulling_horizontal_velocity_and_holding_the_rate():
-    t0 = time.perf_counter()
     r = run_p66(INIT)
-    wall = time.perf_counter() - t0
     td = r.touchdown
     assert td is not None and r.alarms == []
     assert td["vh_mps"] < 0.3
@@ -25,7 +21,15 @@ def test_auto_p66_lands_nulling_horizontal_velocity_and_holding_the_rate():
     err = max(abs(tr["vz"][i] - tr["vdgvert"][i]) for i in idx)
     assert err < 0.15                      # commanded descent rate held within 0.15 m/s
     assert td["vz_mps"] == pytest.approx(tr["vdgvert"][-1], abs=0.15)
-    assert wall < 1.0
+    # the rate is held, so the LM comes down at |VDGVERT| all the way: the probes touch when the
+    # navigation base, 40 m up at t = 0, is NB_HEIGHT + PROBE_LENGTH above the surface, the footpads
+    # when it is NB_HEIGHT above (plant.toml); 0.4 s allows for the first seconds' settling and the
+    # small tilt (the pads' lowest point is a little below the plane under the navigation base)
+    rate = abs(tr["vdgvert"][-1])
+    p = r.lm.p
+    assert td["t_s"] == pytest.approx((INIT["h_m"] - p["NB_HEIGHT"]) / rate, abs=0.4)
+    assert r.contact["t_s"] == pytest.approx((INIT["h_m"] - p["NB_HEIGHT"] - p["PROBE_LENGTH"]) / rate, abs=0.4)
+    assert td["t_s"] - r.contact["t_s"] == pytest.approx(p["PROBE_LENGTH"] / rate, abs=0.15)
 
 
 def test_rod_clicks_change_the_rate_by_one_foot_per_second_each():

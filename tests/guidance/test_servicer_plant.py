@@ -30,7 +30,14 @@ def test_munrvg_free_fall_and_massmon_and_copycycl():
     average_g(e, PAD)
     assert e.R1S[0] == pytest.approx(r0 - 2.0 * g, abs=1e-6)       # R + GDT/2 * 2 s = r - g t^2 / 2
     assert e.V1S[0] == pytest.approx(-2.0 * g, rel=1e-4)
-    assert e.HDOTDISP == pytest.approx(e.V1S[0]) and e.PIPATMP == (0, 0, 0) or True
+    # R lies on the x axis, so UNIT/R/ = (1, 0, 0) and the altitude rate HDOTDISP = UNIT/R/ . V1S is
+    # V1S's x component: -g x 2 s (falling); ABVEL = |V1S| is the same 2 g; HCALC = |R1S| - |LAND| is the
+    # 100 m less the g t^2 / 2 = 2 g fallen in the 2 s; PIPATMP holds the zero counts just read
+    assert e.UNIT_R == pytest.approx((1.0, 0.0, 0.0))
+    assert e.HDOTDISP == pytest.approx(e.V1S[0]) and e.HDOTDISP == pytest.approx(-2.0 * g, rel=1e-4)
+    assert e.ABVEL == pytest.approx(2.0 * g, rel=1e-4)
+    assert e.HCALC == pytest.approx(100.0 - 2.0 * g, abs=1e-6)
+    assert e.PIPATMP == (0, 0, 0)
     copycycl(e, PAD)
     assert e.PIPTIME == 200 and e.R == e.R1S and e.PIPATMP == (0, 0, 0)
     # 10 m/s of thrust delta-V: MASS1 = MASS (1 - 10/2955.89); state gains the delta-V

@@ -16,9 +16,3 @@ def fake(monkeypatch):
     for name in ("build_config", "run", "scenarios", "programs"):
         monkeypatch.setattr(r, name, getattr(fake_runner, name), raising=False)
     return fake_runner
-
-
-def real_runner_available() -> bool:
-    import tloss.runner as r
-
-    return all(callable(getattr(r, n, None)) for n in ("build_config", "run", "scenarios", "programs"))

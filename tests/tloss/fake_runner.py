@@ -5,10 +5,8 @@ from __future__ import annotations
 
 import random
 
+from executive.clock import TICKS_PER_CS as CS, TICKS_PER_SECOND as T
 from tloss.errors import InputError
-
-T = 1_024_000  # ticks per second
-CS = 10_240
 
 
 def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides):

@@ -1,14 +1,12 @@
-"""End to end with the real runner (skipped until tloss.runner implements its documented API)."""
+"""End to end with the real runner: the CLI, the listings, every timeline format and a small sweep."""
 import io
 import json
 
 import pytest
 
-from conftest import real_runner_available
+from executive.clock import TICKS_PER_SECOND
 from tloss import cli, timeline
 from tloss.timeline import csvfmt, model, perfetto
-
-pytestmark = pytest.mark.skipif(not real_runner_available(), reason="tloss.runner not implemented yet")
 
 SUMMARY_KEYS = {"program", "scenario", "tloss_percent", "seed", "sim_end_s", "p66", "alarms", "restarts",
                 "rodcomp_max_concurrency", "touchdown", "cpu", "throttle"}
@@ -50,7 +48,7 @@ def test_real_trace_formats(real_trace):
     back = csvfmt.read(timeline.render("csv", recs))
     assert len(back) == len(recs)
     assert back == [(t, k, n, tuple(tuple(x) if isinstance(x, list) else x for x in d)) for t, k, n, d in recs]
-    txt = timeline.render("text", recs, 30 * 1_024_000, 34 * 1_024_000, meta=s)
+    txt = timeline.render("text", recs, 30 * TICKS_PER_SECOND, 34 * TICKS_PER_SECOND, meta=s)
     assert max(len(l) for l in txt.splitlines()) <= 100 and "CPU" in txt
     from test_timeline import parse_vcd
     vars_, ch = parse_vcd(timeline.render("vcd", recs, meta=s))
