@@ -33,29 +33,58 @@ Task template steps: ``("work", mct)``, ``("novac"|"findvac", prio, j)``, ``("wa
 To keep every run finite, a template only refers to templates of a higher *rank* (jobs and tasks
 share one ranking), restart groups only re-create templates that refer to nothing, and interrupt
 loads are modest; so every job ends, sleeps or is flushed well before ``until``.
+
+Every strategy checks its arguments when it is called, as hypothesis's own do: a bad argument raises
+``hypothesis.errors.InvalidArgument`` at once, not at the first draw.
+
+hypothesis is a runtime dependency of the package (pyproject ``dependencies``), not only a test extra:
+these strategies are public API for anyone writing property tests of the machine (README), and a
+module whose purpose is to be a hypothesis strategy cannot work without it.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
+from numbers import Real
 
 from hypothesis import strategies as st
+from hypothesis.errors import InvalidArgument
 
 from . import ops
 from . import stealing as models
-from .machine import Machine, PhaseEntry, PhaseItem
+from .activities import PhaseEntry, PhaseItem
+from .clock import TICKS_PER_CS, TICKS_PER_MCT, TICKS_PER_SECOND
+from .data_tables import Costs, machine_constants
+from .machine import Machine
 from .trace import Trace
 
-MCT = 12
-CS = 10_240
-SECOND = 1_024_000
+__all__ = ["Workload", "workloads", "tloss_profiles", "build_machine", "run_workload", "check_gap_bound",
+           "PRIOS", "TLOSS_KINDS"]
 
-# worst-case Executive costs in MCT that a stretch of job code without a check can contain
-# (costs.toml: FINDVAC 82 + 2 x 5 + 14 x 8, NOVAC 73 + 14 x 8, WAITLIST 117, JOBWAKE 131, PRIOCHNG 89,
-#  and the largest switch overhead PRIOCHNG_SWITCH 209 before the job's own first instruction)
-_CALL_MCT = {"novac": 73 + 14 * 8, "findvac": 82 + 2 * 5 + 14 * 8, "wait": 117, "wake": 131}
-_SWITCH_MCT = 209
-_PRIO_MCT = 89
+_COSTS = Costs()                      # the table build_machine's machines run on
+_POOLS = machine_constants()["pools"]
+_RUPTS = machine_constants()["interrupts"]
+
+
+def _cost(section: str, name: str) -> int:
+    return _COSTS(section, name)
+
+
+# The worst-case Executive costs in MCT that a stretch of job code without a check can contain, from
+# costs.toml: NOVAC and FINDVAC scanning every core set (FINDVAC also every VAC), WAITLIST, JOBWAKE,
+# PRIOCHNG without a switch, and the largest switch overhead before a job's own first instruction.
+_SETS, _VACS = _POOLS["core_sets"], _POOLS["vac_areas"]
+_CALL_MCT = {
+    "novac": _cost("executive", "NOVAC_BASE") + _SETS * _cost("executive", "NOVAC_PER_SET"),
+    "findvac": (_cost("executive", "FINDVAC_BASE") + _VACS * _cost("executive", "FINDVAC_PER_VAC")
+                + _SETS * _cost("executive", "NOVAC_PER_SET")),
+    "wait": _cost("waitlist", "WAITLIST"),
+    "wake": _cost("executive", "JOBWAKE"),
+}
+_SWITCH_MCT = max(_cost("executive", k) for k in ("CHANG", "NUCHANG2", "PRIOCHNG_SWITCH", "ENDOFJOB_SWITCH",
+                                                   "JOBSLEEP_SWITCH"))
+_PRIO_MCT = _cost("executive", "PRIOCHNG")
 
 
 @dataclass(frozen=True)
@@ -71,7 +100,7 @@ class Workload:
     periodic: tuple = ()      # (vector, period_ticks, first_tick, front_mct, jask_mct); jask 0: none
     requests: tuple = ()      # one-off interrupts: (tick, vector, mct)
     phases: tuple = ()        # restart groups: (group, phase, 'job'|'task', template, prio_or_delay_cs)
-    until: int = 3 * SECOND
+    until: int = 3 * TICKS_PER_SECOND
 
     def describe(self) -> str:
         return (f"{len(self.jobs)} job / {len(self.tasks)} task templates, {len(self.spawns)} jobs and "
@@ -212,20 +241,59 @@ def check_gap_bound(workload: Workload) -> int:
             else:
                 cur += _CALL_MCT[k]
         best = max(best, cur)
-    return (best + _SWITCH_MCT) * MCT
+    return (best + _SWITCH_MCT) * TICKS_PER_MCT
+
+
+# ------------------------------------------------------------------ argument checks
+def _check_int(name: str, value, least: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InvalidArgument(f"{name}={value!r} must be an integer")
+    if value < least:
+        raise InvalidArgument(f"{name}={value!r} must be at least {least}")
+
+
+def _check_bool(name: str, value) -> None:
+    if not isinstance(value, bool):
+        raise InvalidArgument(f"{name}={value!r} must be True or False")
 
 
 # ------------------------------------------------------------------ strategies
 PRIOS = (0o05, 0o10, 0o20, 0o21, 0o22, 0o23, 0o30, 0o32)
+"""The job priorities drawn (PRIOnn as octal numbers): below, at and above the flight program's."""
+
+TLOSS_KINDS = ("constant", "profile", "bursts", "counters")
+"""The kinds of TLOSS model ``tloss_profiles`` can draw."""
+
+# a DAP jask long enough to overrun its 100-ms period (8,533 MCT) and so meet BAILOUT 32000
+_OVERRUN_JASK_MCT = 9000
+
+
+def workloads(*, max_jobs: int = 5, max_tasks: int = 4, max_work_mct: int = 3000,
+              interrupts: bool = True, restarts: bool = True,
+              until: int = 3 * TICKS_PER_SECOND) -> st.SearchStrategy[Workload]:
+    """A random :class:`Workload`: 1 to ``max_jobs`` job templates and 0 to ``max_tasks`` task
+    templates that create each other (NOVAC/FINDVAC, WAITLIST, VARDELAY), sleep and wake, change
+    priority and hold INHINT, with work steps of 1 to ``max_work_mct`` MCT; up to 9 jobs and 10 tasks
+    at tick 0 (enough to exhaust the core sets, the VAC areas or the Waitlist sometimes: 1201, 1202,
+    1203); with ``interrupts``, periodic T4, DOWNRUPT and T5 (the DAP, with a jask that may overrun:
+    32000) and up to four one-off KEY1/RADAR interrupts; with ``restarts``, up to two restart groups
+    that re-create a job or a task.  The run lasts ``until`` ticks.  Loads stay modest so every run
+    quiesces.
+
+    Shrinking goes towards fewer, shorter templates, fewer jobs and tasks at the start, and no
+    interrupts or restart groups.  Bad arguments raise ``InvalidArgument`` at once.
+    """
+    _check_int("max_jobs", max_jobs, 1)
+    _check_int("max_tasks", max_tasks, 0)
+    _check_int("max_work_mct", max_work_mct, 1)
+    _check_bool("interrupts", interrupts)
+    _check_bool("restarts", restarts)
+    _check_int("until", until, 1)
+    return _workloads(max_jobs, max_tasks, max_work_mct, interrupts, restarts, until)
 
 
 @st.composite
-def workloads(draw, max_jobs: int = 5, max_tasks: int = 4, max_work_mct: int = 3000,
-              interrupts: bool = True, restarts: bool = True, until: int = 3 * SECOND):
-    """A random workload: job and task templates that create each other (NOVAC/FINDVAC, WAITLIST,
-    VARDELAY), sleep and wake, change priority, hold INHINT; jobs and tasks at tick 0 (enough to
-    exhaust the pools sometimes); periodic T4/DOWN/T5 (with a DAP jask) and one-off interrupts; and
-    restart groups that re-create a job or task.  Loads stay modest so every run quiesces."""
+def _workloads(draw, max_jobs, max_tasks, max_work_mct, interrupts, restarts, until):
     nj = draw(st.integers(1, max_jobs))
     nt = draw(st.integers(0, max_tasks))
     n = nj + nt
@@ -233,6 +301,7 @@ def workloads(draw, max_jobs: int = 5, max_tasks: int = 4, max_work_mct: int = 3
     rank_job, rank_task = tuple(ranks[:nj]), tuple(ranks[nj:])
     keys = ("A", "B")
     prio = st.sampled_from(PRIOS)
+    gran = _cost("executive", "INTERP_CHECK")
 
     def refs_above(r):
         js = [j for j in range(nj) if rank_job[j] > r]
@@ -243,7 +312,8 @@ def workloads(draw, max_jobs: int = 5, max_tasks: int = 4, max_work_mct: int = 3
     for i in range(nj):
         js, ts = refs_above(rank_job[i])
         choices = [
-            st.tuples(st.just("work"), st.integers(1, max_work_mct), st.sampled_from([0, 0, 40, 320])),
+            # basic code (twice as likely), dense check points, and the Executive's own spacing
+            st.tuples(st.just("work"), st.integers(1, max_work_mct), st.sampled_from([0, 0, 40, gran])),
             st.tuples(st.just("chk")),
             st.tuples(st.just("inh"), st.integers(1, 300)),
             st.tuples(st.just("prio"), prio),
@@ -268,20 +338,26 @@ def workloads(draw, max_jobs: int = 5, max_tasks: int = 4, max_work_mct: int = 3
         if ts:
             choices.append(st.tuples(st.just("wait"), st.integers(1, 60), st.sampled_from(ts)))
         tasks.append(tuple(draw(st.lists(st.one_of(choices), min_size=1, max_size=4))))
-    spawns = tuple(draw(st.lists(st.tuples(prio, st.booleans(), st.integers(0, nj - 1)), max_size=9)))
-    initial = tuple(draw(st.lists(st.tuples(st.integers(1, 100), st.integers(0, nt - 1)), max_size=10))) if nt else ()
+    # one more than the core sets and one more than the Waitlist's tasks: each pool can be exhausted
+    spawns = tuple(draw(st.lists(st.tuples(prio, st.booleans(), st.integers(0, nj - 1)), max_size=_SETS + 1)))
+    initial = tuple(draw(st.lists(st.tuples(st.integers(1, 100), st.integers(0, nt - 1)),
+                                  max_size=_POOLS["waitlist_tasks"] + 1))) if nt else ()
     periodic = ()
     requests = ()
     if interrupts:
         per = []
+        t4, down, t5 = _RUPTS["T4"], _RUPTS["DOWN"], _RUPTS["T5"]
+        # handlers up to their table cost (T4RUPT, DOWNRUPT, the T5 front end, a DAP pass)
         if draw(st.booleans()):
-            per.append(("T4", 122_880, 7_680, draw(st.integers(20, 229)), 0))
+            per.append(("T4", t4["period"], t4["phase"], draw(st.integers(20, _cost("interrupts", "T4RUPT"))), 0))
         if draw(st.booleans()):
-            per.append(("DOWN", 20_480, 5_120, draw(st.integers(20, 69)), 0))
+            per.append(("DOWN", down["period"], down["phase"],
+                        draw(st.integers(20, _cost("interrupts", "DOWNRUPT"))), 0))
         if draw(st.booleans()):
             # the DAP: inhibited front end, then the jask; occasionally long enough to overrun (32000)
-            per.append(("T5", 102_400, draw(st.integers(0, 102_399)), draw(st.integers(50, 256)),
-                        draw(st.sampled_from([0, 300, 1966, 3000, 9000]))))
+            per.append(("T5", t5["period"], draw(st.integers(0, t5["period"] - 1)),
+                        draw(st.integers(50, _cost("interrupts", "T5_FRONT"))),
+                        draw(st.sampled_from([0, 300, _cost("interrupts", "DAP_PASS_A"), 3000, _OVERRUN_JASK_MCT]))))
         periodic = tuple(per)
         requests = tuple(draw(st.lists(st.tuples(st.integers(0, until // 2), st.sampled_from(["KEY1", "RADAR"]),
                                                  st.integers(10, 200)), max_size=4)))
@@ -302,13 +378,34 @@ def workloads(draw, max_jobs: int = 5, max_tasks: int = 4, max_work_mct: int = 3
                     phases, until)
 
 
+def tloss_profiles(*, max_fraction: float = 0.5, kinds=TLOSS_KINDS,
+                   horizon: int = 3 * TICKS_PER_SECOND) -> st.SearchStrategy:
+    """A random TLOSS model from ``executive.stealing`` of one of ``kinds`` (a non-empty tuple of
+    distinct names from ``TLOSS_KINDS``): a constant fraction, a piecewise-linear profile (with steps)
+    over ``horizon`` ticks, discrete bursts, or counter sources switched on and off within
+    ``horizon``; the stolen fraction is at most ``max_fraction``, a number in [0, 1) (1 would stop
+    the processor).
+
+    Shrinking goes towards the first kind in ``kinds`` and no TLOSS.  Bad arguments raise
+    ``InvalidArgument`` at once.
+    """
+    if isinstance(max_fraction, bool) or not isinstance(max_fraction, Real) \
+            or not (0 <= max_fraction < 1):
+        raise InvalidArgument(f"max_fraction={max_fraction!r} must be a number in [0, 1)")
+    if not isinstance(kinds, tuple) or not kinds:
+        raise InvalidArgument(f"kinds={kinds!r} must be a non-empty tuple of names from {TLOSS_KINDS}")
+    bad = [k for k in kinds if k not in TLOSS_KINDS]
+    if bad:
+        raise InvalidArgument(f"kinds={kinds!r}: unknown kind(s) {bad}; choose from {TLOSS_KINDS}")
+    if len(set(kinds)) != len(kinds):
+        raise InvalidArgument(f"kinds={kinds!r} names a kind twice")
+    _check_int("horizon", horizon, 1)
+    return _tloss_profiles(Fraction(str(max_fraction)), kinds, horizon)   # 0.3 means 3/10 exactly
+
+
 @st.composite
-def tloss_profiles(draw, max_fraction: float = 0.5, kinds=("constant", "profile", "bursts", "counters"),
-                   horizon: int = 3 * SECOND):
-    """A random TLOSS model from ``executive.stealing``: a constant fraction, a piecewise-linear profile
-    (with steps), discrete bursts, or counter sources switched on and off; stolen fraction at most
-    ``max_fraction``."""
-    top = int(max_fraction * 1000)
+def _tloss_profiles(draw, max_fraction: Fraction, kinds, horizon):
+    top = math.floor(max_fraction * 1000)
     frac = st.integers(0, top).map(lambda x: Fraction(x, 1000))
     kind = draw(st.sampled_from(kinds))
     if kind == "constant":
@@ -318,10 +415,10 @@ def tloss_profiles(draw, max_fraction: float = 0.5, kinds=("constant", "profile"
         return models.Profile([(t, draw(frac)) for t in ts])
     if kind == "bursts":
         period = draw(st.integers(100, 20_000))
-        n = draw(st.integers(0, int(period * max_fraction) // MCT))
+        n = draw(st.integers(0, math.floor(period * max_fraction) // TICKS_PER_MCT))
         return models.Bursts(n, period, draw(st.integers(0, period - 1)))
-    # counters: rates in counts/s, each 1 MCT; total at most max_fraction of 85,333 MCT/s
-    cap = int(max_fraction * SECOND / MCT)
+    # counters: rates in counts/s, each one MCT; total at most max_fraction of the MCT in a second
+    cap = math.floor(max_fraction * TICKS_PER_SECOND / TICKS_PER_MCT)
     srcs = []
     left = cap
     for _ in range(draw(st.integers(1, 3))):

@@ -5,7 +5,8 @@ from __future__ import annotations
 from hypothesis import HealthCheck, given, settings
 
 from executive.invariants import check, most_urgent, pool_limits
-from executive.strategies import SECOND, check_gap_bound, run_workload, tloss_profiles, workloads
+from executive.clock import TICKS_PER_SECOND as SECOND
+from executive.strategies import check_gap_bound, run_workload, tloss_profiles, workloads
 
 PROPS = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
