@@ -32,6 +32,8 @@ Conventions the DAP side must respect:
   trim gimbal drive +1 = channel 12 bit 10 (+pitch bell motion) resp. bit 12 (+roll), -1 = bit 9 / bit 11;
               +drive makes the Q (R) offset acceleration decrease: d alpha/dt = -T L rate cos(.) / I (spec 9.3).
               Physically +pitch moves the nozzle exit towards +Z (thrust tilts to -Z), +roll towards -Y.
+              (Listing check: 1/ACCS GIMBLBTS/LOOP3 "positive rotation, negative Q(R)ACCDOT" with bit 10 for Q
+              and bit 12 for R; NASSP lm_channels.h calls bit 9 "+pitch vehicle motion", the same thing.)
   CDUs        imu_gimbal_angles() = (OGA, IGA, MGA) = (CDUX, CDUY, CDUZ) for the attitude dcm() through
               guidance.vec.nb_to_cdu (the inverse of sm_to_nb that lm.py uses); cdu_angles() quantises them to
               CDU_LSB exactly as LM.cdus() does (rad, wrapped to [-pi, pi)); cdu_counts() gives the integer
@@ -52,7 +54,8 @@ API (times are absolute plant seconds; SI units):
   attitude() quaternion; dcm() rows = body X, Y, Z in SM; rates() (P, Q, R) rad/s;
   imu_gimbal_angles(), cdu_angles(), cdu_counts(); gimbal_angles() trim gimbal (pitch, roll) rad;
   gimbal_drive(); jets_on(); inertia(); one_jet_acceleration(); engine_lever_m();
-  offset_torque(), offset_acceleration(); thrust_direction_body(); angular_momentum_sm(); kinetic_energy();
+  offset_torque(), offset_acceleration(); thrust_direction_body(), thrust_direction_sm();
+  angular_momentum_sm(); kinetic_energy();
   last_rcs_impulse_sm: RCS impulse (N s, SM axes) of the last advance() (for a translation model); state().
 Mass changes between advance() calls change I with the rates held (no jet-damping or mass-flow terms).
 """
@@ -521,6 +524,10 @@ class RigidBody:
         """Unit DPS thrust direction in body axes from the trim-gimbal angles: (c, sin g_r, -sin g_p)."""
         sp, sr = sin(self._gim[0]), sin(self._gim[1])
         return (sqrt(max(0.0, 1.0 - sp * sp - sr * sr)), sr, -sp)
+
+    def thrust_direction_sm(self) -> tuple:
+        """Unit DPS thrust direction in SM axes (thrust_direction_body rotated by the attitude)."""
+        return self._rotate_to_sm(self._q, *self.thrust_direction_body())
 
     def angular_momentum_body(self) -> tuple:
         w = self._w

@@ -283,6 +283,33 @@ def test_body_rotation_maps_to_its_gimbal_at_zero_angles(axis):
     assert rb.cdu_counts()[axis] == round(0.1 / lsb)
 
 
+def test_cdu_differences_through_the_dap_m_matrix_give_the_body_rates():
+    # BACKP (spec 5.2) with GPMATRIX: P = dX + sin MG dY, Q = cos MG cos OG dY + sin OG dZ,
+    # R = -cos MG sin OG dY + cos OG dZ (per unit time): the plant's gimbal order must satisfy it
+    w = (0.01, 0.02, -0.015)
+    rb = RigidBody(mass_kg=M, cdu_rad=(0.3, -0.4, 0.2), rates_rps=w)
+    g0 = rb.imu_gimbal_angles()
+    dt = 0.01
+    rb.advance(dt)
+    g1 = rb.imu_gimbal_angles()
+    o, m = 0.5 * (g0[0] + g1[0]), 0.5 * (g0[2] + g1[2])
+    dx, dy, dz = ((b - a) / dt for a, b in zip(g0, g1))
+    meas = (dx + sin(m) * dy, cos(m) * cos(o) * dy + sin(o) * dz, -cos(m) * sin(o) * dy + cos(o) * dz)
+    mean = tuple(0.5 * (a + b) for a, b in zip(w, rb.rates()))     # the rates drift 3e-7 rad/s (gyroscopic)
+    assert close(meas, mean, 1e-9)
+
+
+def test_thrust_direction_follows_the_gimbal_and_attitude():
+    g = radians(3.0)
+    rb = RigidBody(mass_kg=M, gimbal_rad=(g, 0.0))
+    assert close(rb.thrust_direction_body(), (cos(g), 0.0, -sin(g)), 1e-15)     # +pitch bell: thrust to -Z
+    rb = RigidBody(mass_kg=M, gimbal_rad=(0.0, g), cdu_rad=(0.0, 0.5, 0.0))
+    d = rb.thrust_direction_sm()
+    x, y, z = sm_to_nb((0.0, 0.5, 0.0))
+    expect = tuple(cos(g) * x[k] + sin(g) * y[k] for k in range(3))           # +roll bell: thrust to +Y
+    assert close(d, expect, 1e-15)
+
+
 def test_initial_attitude_and_quaternion_round_trip():
     cdu = (0.4, -1.1, 0.6)
     rb = RigidBody(cdu_rad=cdu)
@@ -315,3 +342,43 @@ def test_deterministic():
     a, b = _scripted(0.01), _scripted(0.01)
     assert a.state() == b.state()
     assert a.cdu_angles() == b.cdu_angles()
+
+
+def test_dap_sign_conventions_close_the_loop():
+    # A crude 10-Hz phase-plane autopilot written only in the DAP's conventions (CDU readings, +TJ = positive
+    # rotation, +U pair = jets 5, 14 for +Q +R, +V = 1, 10 for -Q +R, +P = 4, 12, trim gimbal drive = -sgn(AOS))
+    # must null a 3-deg error against a disturbance torque and a thrust offset; any sign slip diverges.
+    rb = RigidBody(params={"GIMBAL_CG_ANGLES": [0.5, -0.4]}, mass_kg=M, cdu_rad=(radians(3.0), radians(-3.0),
+                                                                                radians(2.0)))
+    rb.set_disturbance(constant_nm=(40.0, -30.0, 25.0))
+    thrust = 11500.0
+    db = radians(0.3)
+    old = rb.cdu_angles()
+    t = 0.0
+    for k in range(600):
+        c = rb.cdu_angles()
+        o, m = c[0], c[2]
+        e = (c[0] + sin(m) * c[1], cos(m) * cos(o) * c[1] + sin(o) * c[2], -cos(m) * sin(o) * c[1] + cos(o) * c[2])
+        d = [b - a for a, b in zip(old, c)]
+        w = (10 * (d[0] + sin(m) * d[1]), 10 * (cos(m) * cos(o) * d[1] + sin(o) * d[2]),
+             10 * (-cos(m) * sin(o) * d[1] + cos(o) * d[2]))
+        old = c
+        s = [0 if abs(e[i] + 2.0 * w[i]) <= db else (-1 if e[i] + 2.0 * w[i] > 0 else 1) for i in range(3)]
+        jets = set()
+        if s[0]:
+            jets |= {4, 12} if s[0] > 0 else {3, 11}
+        u, v = s[1] + s[2], s[2] - s[1]
+        if u:
+            jets |= {5, 14} if u > 0 else {6, 13}
+        if v:
+            jets |= {1, 10} if v > 0 else {2, 9}
+        rb.set_jets(jets, {j: t + 0.04 for j in jets})
+        aos = rb.offset_acceleration(thrust)
+        rb.set_gimbal_drive(*[0 if abs(a) < 1e-4 else (1 if a > 0 else -1) for a in aos[1:]])
+        t = (k + 1) * 0.1
+        rb.advance(t, thrust_n=thrust)
+    g = rb.imu_gimbal_angles()
+    assert all(abs(a) < radians(1.0) for a in g)
+    assert all(abs(x) < radians(0.5) for x in rb.rates())
+    # the gimbal has trimmed the offset: the thrust points near the centre of mass
+    assert abs(degrees(rb.gimbal_angles()[0]) - 0.5) < 0.1 and abs(degrees(rb.gimbal_angles()[1]) + 0.4) < 0.1
