@@ -5,6 +5,9 @@ History of regenerations (each with the reason, and what was shown to stay the s
 - issue 12 (the CPU ledger): ``cpu`` records added at the end of every accounting window; the trace
   without them (``schedule_sha256``) equals the previous fixtures' ``trace_sha256`` for every case,
   and the summaries are unchanged.
+- issue 12 (the CPU budget per guidance cycle): the runner closes a ledger window at every nominal
+  READACCS time (2 s); again only ``cpu`` records changed: ``schedule_sha256`` and both summaries are
+  the same as before for every case.
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
@@ -77,6 +80,8 @@ def test_byte_identical(name):
 
 if __name__ == "__main__":
     import sys
+    # run as a script, sys.path[0] is tests/, whose folders (tests/guidance, ...) would shadow the packages
+    sys.path[0] = str(Path(__file__).resolve().parents[1])
     if "--regen" not in sys.argv:
         sys.exit("usage: test_speed_equivalence.py --regen   (rewrites the fixtures)")
     FIXTURES.mkdir(parents=True, exist_ok=True)

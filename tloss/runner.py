@@ -26,7 +26,7 @@ from decimal import Decimal
 
 import revisions
 from executive import ops
-from executive.clock import seconds_to_ticks, ticks_to_seconds
+from executive.clock import cs_to_ticks, seconds_to_ticks, ticks_to_seconds
 from executive.data_tables import Costs, machine_constants
 from executive.machine import Machine
 from executive.trace import SUMMARY_KINDS, Trace
@@ -174,6 +174,9 @@ class Run:
         m.tbase[5] = 0
         m.set_phase(5, phase_5_4())
         m.schedule_task(READACCS_PERIOD_CS, "READACCS")
+        # the CPU ledger closes a window at every nominal READACCS time, so each window is one 2-s
+        # guidance cycle (the last one ends with the run)
+        m.account_every(cs_to_ticks(READACCS_PERIOD_CS), cs_to_ticks(READACCS_PERIOD_CS))
         for ev in cfg["crew"]:
             m.at(seconds_to_ticks(ev["t_s"]), self._crew, ev)
 
