@@ -46,7 +46,6 @@ class Machine(Processor, Executive, Waitlist, Restarts, Accounting):
 
     def __init__(self, tloss, trace: Trace | None = None, costs: Costs | None = None, env=None):
         c = self.constants = machine_constants()
-        self.TPS = c["clock"]["ticks_per_second"]
         self.env = env or simpy.Environment()
         self._push = heap.pusher(self.env)
         self.stealing = tloss

@@ -128,17 +128,6 @@ class Profile:
         self._starts = [s[0] for s in segs]
         self.points = pts
 
-    # A(t) exact
-    def _A(self, t: int) -> Fraction:
-        tt, ft, at = self._tail
-        if t >= tt:
-            return at + (t - tt) * (1 - ft)
-        i = bisect.bisect_right(self._starts, t) - 1
-        ta, tb, fa, fb, a = self._segs[i]
-        d = t - ta
-        L = tb - ta
-        return a + d - (fa * d + (fb - fa) * d * d / (2 * L))
-
     def P(self, t: int) -> int:
         tt, n0, n1, den = self._tailc
         if t >= tt:

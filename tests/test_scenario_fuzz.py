@@ -9,6 +9,7 @@ import json
 import math
 
 from hypothesis import HealthCheck, given, settings
+from examples_budget import examples
 from hypothesis import strategies as st
 
 from jobs.program import program_names
@@ -110,7 +111,7 @@ def _ok_config(cfg):
     json.dumps(cfg, allow_nan=False)          # JSON-serialisable and finite
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
+@settings(max_examples=examples(150), deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
                                                                      HealthCheck.too_slow])
 @given(doc=documents)
 def test_build_config_from_a_random_file(tmp_path, doc):
@@ -124,7 +125,7 @@ def test_build_config_from_a_random_file(tmp_path, doc):
     _ok_config(cfg)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(doc=documents)
 def test_validate_random_dict(doc):
     try:
@@ -135,7 +136,7 @@ def test_validate_random_dict(doc):
     _ok_config(cfg)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(tl=st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**20, 10**20), text,
                     st.booleans(), st.none()),
        seed=st.one_of(st.integers(-5, 2**70), st.booleans(), text),

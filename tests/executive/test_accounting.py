@@ -9,6 +9,7 @@ from collections import defaultdict
 from fractions import Fraction
 
 from hypothesis import given, settings
+from examples_budget import examples
 
 from executive import ops
 from executive.stealing import Constant
@@ -70,7 +71,7 @@ def test_windows_split_the_time_exactly_and_stolen_time_is_level_0():
     assert total[(3, "JOB")] == 30_000 * MCT
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(workload=workloads(), tloss=tloss_profiles(max_fraction=0.4))
 def test_ledger_adds_up_to_the_account_in_every_window(workload, tloss):
     """For random workloads (restarts included) and TLOSS models: every window's records add up to its

@@ -3,12 +3,13 @@ profiles (issue 2), using the public strategies and invariant library."""
 from __future__ import annotations
 
 from hypothesis import HealthCheck, given, settings
+from examples_budget import examples
 
 from executive.invariants import check, most_urgent, pool_limits
 from executive.clock import TICKS_PER_SECOND as SECOND
 from executive.strategies import check_gap_bound, run_workload, tloss_profiles, workloads
 
-PROPS = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+PROPS = settings(max_examples=examples(120), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @PROPS
@@ -23,7 +24,7 @@ def test_every_invariant_holds(w, tl):
     assert check(recs, tloss=tl, max_check_gap=check_gap_bound(w), readaccs=False) == []
 
 
-@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(80), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(w=workloads(max_work_mct=1000, until=20 * SECOND), tl=tloss_profiles())
 def test_every_created_job_ends_sleeps_or_is_flushed(w, tl):
     """Work per job <= 6 x 1,000 MCT and at most a few dozen jobs: well under 20 s of processor time
@@ -51,7 +52,7 @@ def test_same_workload_same_trace(w, tl):
     assert run_workload(w, tl) == run_workload(w, tl)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(w=workloads(interrupts=False, restarts=False), tl=tloss_profiles(kinds=("constant",)))
 def test_pools_and_urgency_without_interrupts(w, tl):
     recs = run_workload(w, tl)

@@ -6,13 +6,14 @@ import math
 from fractions import Fraction
 
 from hypothesis import given, settings, strategies as st
+from examples_budget import examples
 
 from executive import ops
 from executive.stealing import Bursts, Constant, Profile
 
 from conftest import make, ticks
 
-FAST = settings(max_examples=150, deadline=None)
+FAST = settings(max_examples=examples(150), deadline=None)
 
 
 def brute_finish(P, t0, w):
@@ -111,7 +112,7 @@ points_st = st.lists(st.tuples(st.integers(0, 60), st.integers(0, 90)), min_size
     lambda xs: [(t, Fraction(p, 100)) for t, p in sorted(xs, key=lambda x: x[0])])
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=examples(80), deadline=None)
 @given(points=points_st, scale=st.integers(1, 8), t0=st.integers(0, 400), w=st.integers(1, 200))
 def test_profile_P_and_finish_match_tick_counting(points, scale, t0, w):
     points = [(t * scale, f) for t, f in points]
@@ -140,7 +141,7 @@ models_st = st.one_of(
 )
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(model=models_st, w=st.integers(1, 300))
 def test_machine_job_ends_where_the_model_says(model, w):
     """A lone job: ADVAN 21 MCT then W MCT of processor time from tick 0 -> finish(0, (21 + W) x 12)."""

@@ -7,6 +7,7 @@ import math
 import pytest
 
 from hypothesis import HealthCheck, given, settings, strategies as st
+from examples_budget import examples
 
 from flight_runs import traced
 
@@ -50,7 +51,7 @@ def check_rule(records):
 profiles = st.lists(st.tuples(st.floats(0.0, 60.0), st.floats(0.0, 58.0)), min_size=1, max_size=5)
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(12), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(points=profiles, seed=st.integers(0, 5))
 def test_01466_rule_on_random_profiles(points, seed):
     pts = sorted(points)
@@ -75,7 +76,7 @@ def test_01466_rule_on_known_traces():
 
 
 @pytest.mark.slow
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(60), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(points=profiles, seed=st.integers(0, 50))
 def test_01466_rule_on_many_random_profiles(points, seed):
     test_01466_rule_on_random_profiles.hypothesis.inner_test(points, seed)
