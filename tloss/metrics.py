@@ -3,14 +3,51 @@
 ``summarize(records)`` reads the records once; each record kind that counts has one handler in
 ``_Tally.HANDLERS`` (keyed on executive.trace KINDS), and ``_Tally.summary()`` puts the figures
 together.
+
+The CPU budget (``cpu.by_level`` and ``cpu.by_activity``) comes from the ``cpu`` records of the
+machine's ledger (executive.accounting): see ``_Tally.cpu_``.
 """
 from __future__ import annotations
 
 from executive.clock import TICKS_PER_SECOND
 
-__all__ = ["summarize", "YAW_LAST_N"]
+__all__ = ["summarize", "YAW_LAST_N", "LEVELS", "level_word", "cpu_budget"]
 
 YAW_LAST_N = 5            # p64.yaw: the last 5 P64 passes (10 s, tgo ~20 s to the phase switch, M194 Fig. 5)
+
+
+LEVELS = ("stolen", "interrupt", "jask", "job", "idle")
+"""The word of each processor level of a ``cpu`` record, level 0 first (the words of
+executive.accounting's LEVEL_NAMES, which a report may not import: it is part of the machine)."""
+
+
+def level_word(level) -> str:
+    """'stolen', 'interrupt', 'jask', 'job' or 'idle' for a level number (its number as text if unknown)."""
+    return LEVELS[level] if isinstance(level, int) and 0 <= level < len(LEVELS) else str(level)
+
+
+def cpu_budget(ledger: dict) -> dict:
+    """``{"by_level": {...}, "by_activity": [...]}`` of a ledger ``{(level, name): ticks}``.
+
+    ``by_level``: the fraction of the ledger's ticks at each level, keyed by the words of ``LEVELS``
+    (every level present, 0.0 when unused; the fractions sum to 1 unless the ledger is empty).
+    Executive overhead (``EXEC``: CHANJOB, ENDOFJOB, JOBSLEEP, the switches of PRIOCHNG, leaving
+    DUMMYJOB) is charged at job level, so it counts under ``job``; the idle loop DUMMYJOB is ``idle``
+    and STOLEN (counter cycles) ``stolen``.  ``by_activity``: one entry per activity
+    ``{"name", "level" (word), "ticks", "share"}``, largest share first (ties by level, then name);
+    the shares sum to 1.
+    """
+    total = sum(ledger.values())
+    by_level = dict.fromkeys(LEVELS, 0.0)
+    level_ticks = dict.fromkeys(LEVELS, 0)
+    for (level, _), ticks in ledger.items():
+        w = level_word(level)
+        level_ticks[w] = level_ticks.get(w, 0) + ticks
+    for w, ticks in level_ticks.items():
+        by_level[w] = ticks / total if total else 0.0
+    acts = [{"name": name, "level": level_word(level), "ticks": ticks, "share": ticks / total if total else 0.0}
+            for (level, name), ticks in sorted(ledger.items(), key=lambda kv: (-kv[1], str(kv[0][0]), kv[0][1]))]
+    return {"by_level": by_level, "by_activity": acts}
 
 
 def _s(tick: int) -> float:
@@ -39,6 +76,7 @@ class _Tally:
         self.p64_fc: list[float] = []
         self.p64_yaw: list[tuple] = []
         self.piptime_s = None
+        self.ledger: dict[tuple[int, str], int] = {}
 
     def piptime(self, tick, name, data):
         self.piptime_s = data[0] / 100.0
@@ -105,10 +143,17 @@ class _Tally:
                     "stolen": stolen / elapsed if elapsed else 0.0,
                     "busy_ticks": busy, "idle_ticks": idle, "stolen_ticks": stolen, "elapsed_ticks": elapsed}
 
+    def cpu_(self, tick, name, data):
+        """One activity's ticks in one accounting window (executive.accounting), summed over the run."""
+        level, ticks = data[0], data[1]
+        key = (level, name)
+        self.ledger[key] = self.ledger.get(key, 0) + ticks
+
     HANDLERS = {"piptime": piptime, "p64_pass": p64_pass, "p64_throttle": p64_throttle, "p64_yaw": p64_yaw_,
                 "p64_handover": p64_handover_, "p66_test": p66_test, "omission": omission,
                 "throttle": throttle, "alarm": alarm, "restart": restart, "rodcomp": rodcomp,
-                "flush": job_gone, "job_end": job_gone, "touchdown": touchdown_, "account": account}
+                "flush": job_gone, "job_end": job_gone, "touchdown": touchdown_, "account": account,
+                "cpu": cpu_}
 
     def p64(self) -> dict | None:
         """The P64 figures, or None for a run that never was in P64."""
@@ -128,6 +173,15 @@ class _Tally:
                              "max_step_pct": max((abs(b - a) for a, b in zip(fc, fc[1:])), default=0.0)},
                 "yaw": _p64_yaw(self.p64_yaw)}
 
+    def _cpu(self) -> dict | None:
+        """The end-of-run account (busy, idle, stolen) and, from the ledger, the CPU budget."""
+        if self.cpu is None and not self.ledger:
+            return None
+        out = dict(self.cpu or {})
+        if self.ledger:
+            out.update(cpu_budget(self.ledger))
+        return out
+
     def summary(self) -> dict:
         fcs = self.fcs
         steps = [abs(b - a) for a, b in zip(fcs, fcs[1:])]
@@ -139,7 +193,7 @@ class _Tally:
             "restarts": self.restarts,
             "rodcomp_max_concurrency": self.rod_max,
             "touchdown": self.touchdown,
-            "cpu": self.cpu,
+            "cpu": self._cpu(),
             "throttle": {"max_step_pct": max(steps) if steps else 0.0,
                          "min_pct": min(fcs) if fcs else None, "max_pct": max(fcs) if fcs else None},
         }

@@ -65,16 +65,24 @@ def plot_regime(reg: dict, path, title: str = "") -> list[str]:
         ax.set_title(title or "P66 omissions and alarms against TLOSS")
         ax.grid(alpha=0.3)
         fig.tight_layout()
-        written = []
-        for target, kind in all_targets:
-            d = os.path.dirname(os.path.abspath(target))
-            if not os.path.isdir(d):
-                plt.close(fig)
-                raise InputError(f"--plot: directory {d} does not exist")
-            meta = {"Date": None} if kind == "svg" else ({"CreationDate": None} if kind == "pdf" else {})
-            with atomic_path(target) as tmp:
-                with open(tmp, "wb") as f:
-                    fig.savefig(f, format=kind, metadata=meta)
-            written.append(target)
-        plt.close(fig)
+        try:
+            written = save_figure(fig, all_targets)
+        finally:
+            plt.close(fig)
+    return written
+
+
+def save_figure(fig, all_targets) -> list[str]:
+    """Save a matplotlib figure to every ``(path, format)`` of ``all_targets`` (see ``targets``),
+    each atomically, without dates (SVG and PDF output is deterministic); returns the paths."""
+    written = []
+    for target, kind in all_targets:
+        d = os.path.dirname(os.path.abspath(target))
+        if not os.path.isdir(d):
+            raise InputError(f"--plot: directory {d} does not exist")
+        meta = {"Date": None} if kind == "svg" else ({"CreationDate": None} if kind == "pdf" else {})
+        with atomic_path(target) as tmp:
+            with open(tmp, "wb") as f:
+                fig.savefig(f, format=kind, metadata=meta)
+        written.append(target)
     return written
