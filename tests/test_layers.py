@@ -53,7 +53,7 @@ def test_the_reports_contract_names_every_other_executive_module():
     assert not missing, f"add to the reports contract's forbidden_modules: {sorted(missing)}"
     assert not REPORTS_MAY_USE & set(reports["forbidden_modules"])
     assert set(reports["source_modules"]) == {"tloss.timeline", "tloss.metrics", "tloss.check", "tloss.regime",
-                                              "tloss.plot", "tloss.results"}
+                                              "tloss.plot", "tloss.results", "tloss.budget"}
 
 
 def _copy_tree(tmp_path: Path) -> Path:
