@@ -71,7 +71,7 @@ def test_perfetto_parses_and_slices_never_overlap(recs):
     inst = [e["name"] for e in ev if e["ph"] == "i"]
     assert "RESTART" in inst and "PIPTIME" in inst and any(n.startswith("OMISSION") for n in inst)
     counters = {e["name"] for e in ev if e["ph"] == "C"}
-    assert counters == {"pools", "TLOSS %", "throttle %"}
+    assert counters == {"pools", "TLOSS %", "throttle %", "stolen %"}
     pools = [e for e in ev if e["ph"] == "C" and e["name"] == "pools"]
     assert max(e["args"]["coresets"] for e in pools) == 2
     tl_c = next(e for e in ev if e["ph"] == "C" and e["name"] == "TLOSS %")

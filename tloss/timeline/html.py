@@ -1,11 +1,15 @@
 """One self-contained HTML file: no network, no CDN; inline CSS, JS and SVG.
 
 A zoomable Gantt of the interval (mouse wheel zooms around the pointer, drag pans, buttons zoom
-and reset) with rows for the CPU, interrupts, tasks and jobs and marker rows for events, P66
-passes and PRIOCHNG; below it, static tables of the P66 pass outcomes, the job priority changes and the
-alarms.  The data are embedded as JSON in ``<script type="application/json" id="tl-data">``.
-A Content-Security-Policy forbids every network fetch.  When the script has drawn the Gantt it
-sets ``data-rendered`` on ``<body>`` to the number of slices drawn.
+and reset) with rows for the CPU, the stolen time (counter cycles, TLOSS: one slice per burst of the
+discrete model, else one per stretch of the smooth model, its height the stolen fraction),
+interrupts, tasks and jobs (one lane per job instance alive at the same time: two SERVICERs
+overlapping get "SERVICER" and "SERVICER (2)") and marker rows for events, P66 passes and PRIOCHNG;
+below it, static tables of the P66 pass outcomes, the job priority changes and the alarms.  Every
+colour of the legend is a different colour.  The data are embedded as JSON in
+``<script type="application/json" id="tl-data">``.  A Content-Security-Policy forbids every
+network fetch.  When the script has drawn the Gantt it sets ``data-rendered`` on ``<body>`` to the
+number of slices drawn.
 """
 from __future__ import annotations
 
@@ -18,18 +22,46 @@ from ..results import finite
 from .model import Timeline, cpu_class, first_seen_order
 
 
+def _instance_lanes(segs) -> list[list]:
+    """The segments of one job name split into lanes so that instances alive at the same time never
+    share one: each instance (job id) takes the lowest lane free from its first segment on."""
+    by: dict = {}
+    for seg in segs:
+        by.setdefault(seg[3], []).append(seg)
+    lanes: list[list] = []
+    ends: list[int] = []
+    for jid in sorted(by, key=lambda j: (min(x[0] for x in by[j]), str(j))):
+        ss = sorted(by[jid])
+        start, end = ss[0][0], max(x[1] for x in ss)
+        i = next((i for i, e in enumerate(ends) if e <= start), None)
+        if i is None:
+            lanes.append([])
+            ends.append(0)
+            i = len(lanes) - 1
+        lanes[i].extend(ss)
+        ends[i] = end
+    return [sorted(lane) for lane in lanes]
+
+
 def data(tl: Timeline, meta: dict | None = None) -> dict:
     S = TICKS_PER_SECOND
     rows = []
     rows.append({"label": "CPU", "slices": [[s / S, e / S, cpu_class(n, lv), f"{n} (level {lv})"]
                                             for s, e, n, lv, _ in tl.cpu]})
+    if tl.tloss_model is not None:
+        burst = tl.stolen_kind == "bursts"
+        rows.append({"label": "STOLEN", "slices": [
+            [s / S, e / S, "stolen",
+             "stolen (burst)" if burst and f == 1.0 else f"stolen {100 * f:.4g} % of the time", f]
+            for s, e, f in tl.stolen]})
     for v in sorted(tl.rupts):
         rows.append({"label": f"RUPT {v}", "slices": [[s / S, e / S, "rupt", v] for s, e in tl.rupts[v]]})
     for n in first_seen_order(tl.tasks):
         rows.append({"label": f"TASK {n}", "slices": [[s / S, e / S, "task", n] for s, e in tl.tasks[n]]})
     for n in first_seen_order(tl.jobs):
-        rows.append({"label": n, "slices": [[s / S, e / S, st, f"{n} #{jid} {st}"]
-                                            for s, e, st, jid in tl.jobs[n]]})
+        for k, lane in enumerate(_instance_lanes(tl.jobs[n])):
+            rows.append({"label": n if k == 0 else f"{n} ({k + 1})",
+                         "slices": [[s / S, e / S, st, f"{n} #{jid} {st}"] for s, e, st, jid in lane]})
     marks = []
     for t, kind, name, f in tl.instants:
         if kind in ("alarm", "restart", "touchdown", "omission", "piptime"):
@@ -52,13 +84,27 @@ h1{font-size:17px;margin:0 0 4px} h2{font-size:15px;margin:18px 0 6px}
 table{border-collapse:collapse} td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}
 th{background:#f1f1f1} td.l{text-align:left} .omitted{background:#fde2c8} .alarm{background:#f9c0c0}
 .legend span{display:inline-block;margin-right:10px} .legend i{display:inline-block;width:12px;height:10px;margin-right:3px}
-.scroll{max-height:320px;overflow:auto;display:inline-block}
+.scroll{max-height:320px;overflow:auto;display:inline-block} .note{max-width:60em;color:#444;margin:2px 0 6px}
 """
 
-COLORS = {"run": "#2b7bd6", "ready": "#c9daf0", "sleep": "#e8e0a8", "job": "#2b7bd6", "exec": "#8e44ad",
-          "rupt": "#d35400", "task": "#e67e22", "dap": "#16a085", "idle": "#e4e4e4"}
-MARK_COLORS = {"alarm": "#c0392b", "restart": "#000000", "touchdown": "#27ae60", "omission": "#e67e22",
+COLORS = {"run": "#2b7bd6", "ready": "#c9daf0", "sleep": "#e8e0a8", "job": "#1b3f8b", "exec": "#8e44ad",
+          "rupt": "#d35400", "task": "#f0a030", "dap": "#16a085", "idle": "#e4e4e4", "stolen": "#5d4037"}
+"""Slice colours: job states (run, ready, sleep) and CPU holders (job, exec, rupt, task, dap, idle),
+and the stolen time."""
+MARK_COLORS = {"alarm": "#c0392b", "restart": "#000000", "touchdown": "#27ae60", "omission": "#d81b60",
                "piptime": "#7f8c8d"}
+"""Marker colours; a P66 pass is drawn green (ok), in the omission colour (omitted) or the alarm's."""
+LEGEND = {"run": "job running", "ready": "job ready", "sleep": "job sleeping", "job": "CPU: a job",
+          "exec": "CPU: Executive", "rupt": "CPU: interrupt", "task": "CPU: waitlist task", "dap": "CPU: DAP jask",
+          "idle": "CPU: idle (DUMMYJOB)", "stolen": "stolen (TLOSS; height = fraction)",
+          "alarm": "alarm", "restart": "restart", "touchdown": "touchdown", "omission": "P66 pass omitted",
+          "piptime": "PIPTIME"}
+"""The legend's words for each colour."""
+ELAPSED_NOTE = ("elapsed (cs): TIME1 - PIPTIME at the pass's lateness test, in centiseconds (1 cs = 10 ms): "
+                "how long after its PIPA read (READACCS) the P66 pass reached the 2LATE466 test.  A revision "
+                "with the test omits the pass when this exceeds its pad-loaded limit; one without it "
+                "(LM131R1) never omits.")
+"""What the P66 table's 'elapsed (cs)' column is."""
 
 JS = r"""
 (function(){
@@ -94,7 +140,7 @@ function draw(){
     const r=el('rect',{x:X-1,y:TOP+row*RH+2,width:2,height:RH-4,fill:M[m[1]]||'#000'});
     el('title',{},r).textContent=m[2]+' at '+m[0].toFixed(4)+' s'; drawn++; });
   D.passes.forEach(p=>{ if(p.t_s<v0||p.t_s>v1)return;
-    const c=p.outcome==='ok'?'#27ae60':(p.outcome.indexOf('01466')>=0?'#c0392b':'#e67e22');
+    const c=p.outcome==='ok'?M.touchdown:(p.outcome.indexOf('01466')>=0?M.alarm:M.omission);
     const r=el('circle',{cx:x(p.t_s),cy:TOP+RH+RH/2,r:3,fill:c});
     el('title',{},r).textContent='P66 pass '+p.outcome+' at '+p.t_s.toFixed(4)+' s'; drawn++; });
   D.prio.forEach(p=>{ if(p.t_s<v0||p.t_s>v1||p.old===null)return;
@@ -105,10 +151,18 @@ function draw(){
     for(const s of row.slices){
       if(s[1]<v0||s[0]>v1)continue;
       const a=Math.max(x(s[0]),LW), b=Math.min(x(s[1]),LW+PW);
-      if(last&&last.c===s[2]&&a-last.b<0.5){last.b=Math.max(last.b,b);last.r.setAttribute('width',Math.max(0.5,last.b-last.a));continue;}
-      const r=el('rect',{x:a,y:y,width:Math.max(0.5,b-a),height:RH-4,fill:C[s[2]]||'#999'});
+      // a stolen slice's height is its stolen fraction; merged stolen slices (bursts closer than
+      // half a pixel) are drawn at the mean fraction of the span they cover
+      const stolen=s[2]==='stolen', h=(s.length>4?s[4]:1)*(RH-4);
+      if(last&&last.c===s[2]&&(stolen||last.h===h)&&a-last.b<0.5){
+        last.cov+=Math.max(0,b-a)*h; last.b=Math.max(last.b,b);
+        last.r.setAttribute('width',Math.max(0.5,last.b-last.a));
+        if(stolen){const hh=Math.max(0.5,Math.min(RH-4,last.cov/Math.max(1e-9,last.b-last.a)));
+          last.r.setAttribute('height',hh); last.r.setAttribute('y',y+(RH-4)-hh);}
+        continue;}
+      const r=el('rect',{x:a,y:y+(RH-4)-h,width:Math.max(0.5,b-a),height:Math.max(0.5,h),fill:C[s[2]]||'#999'});
       el('title',{},r).textContent=s[3]+': '+s[0].toFixed(6)+'–'+s[1].toFixed(6)+' s';
-      last={a:a,b:b,c:s[2],r:r}; drawn++;
+      last={a:a,b:b,c:s[2],h:h,cov:Math.max(0,b-a)*h,r:r}; drawn++;
     }
   });
   document.getElementById('win').textContent=v0.toFixed(4)+' s – '+v1.toFixed(4)+' s';
@@ -153,8 +207,8 @@ def render(tl: Timeline, meta: dict | None = None) -> str:
         title += f", TLOSS {meta['tloss_percent']} %"
     payload = json.dumps(finite(d), separators=(",", ":"), sort_keys=True, allow_nan=False).replace("</", "<\\/")
     js = JS.replace("%COLORS%", json.dumps(COLORS)).replace("%MARKS%", json.dumps(MARK_COLORS))
-    legend = "".join(f'<span><i style="background:{c}"></i>{html.escape(k)}</span>' for k, c in COLORS.items())
-    legend += "".join(f'<span><i style="background:{c}"></i>{html.escape(k)}</span>' for k, c in MARK_COLORS.items())
+    legend = "".join(f'<span><i style="background:{c}"></i>{html.escape(LEGEND.get(k, k))}</span>'
+                     for k, c in {**COLORS, **MARK_COLORS}.items())
     passes = _table(["t (s)", "job", "elapsed (cs)", "outcome", "old CNTTHROT"],
                     [[f"{p['t_s']:.4f}", p["job_id"], p["elapsed_cs"], p["outcome"], p["old_cntthrot"]]
                      for p in d["passes"]],
@@ -177,7 +231,7 @@ def render(tl: Timeline, meta: dict | None = None) -> str:
 <div class="legend">{legend}</div>
 <svg id="gantt" xmlns="http://www.w3.org/2000/svg" width="1000" height="100"></svg>
 <noscript><p>The Gantt chart needs JavaScript; the tables below do not.</p></noscript>
-<h2>P66 pass outcomes</h2>{passes}
+<h2>P66 pass outcomes</h2><p class="note">{html.escape(ELAPSED_NOTE)}</p>{passes}
 <h2>Job priority changes</h2>{prio}
 <h2>Alarms</h2>{alarms}
 <script type="application/json" id="tl-data">{payload}</script>

@@ -11,7 +11,14 @@ Tracks:
   it to job_end|flush; physical core sets move under CHANJOB, lanes do not), so the lanes in use
   are the core sets in use; ``vacs``: which job holds each VAC area (1..5);
 - instants: alarms, omissions, restarts, PIPTIME, lateness tests, touchdown, PRIOCHNG, crew;
-- counters: pools in use, TLOSS %, commanded throttle %.
+- counters: pools in use, TLOSS %, commanded throttle %;
+- ``stolen``: the stolen processor time (counter cycles, TLOSS) as segments ``(start, end,
+  fraction)``: one per burst (fraction 1) for the discrete model ("bursts"), else one per stretch of
+  the smooth models with the fraction of that stretch that was stolen.  They come from the
+  stolen-time model the run used, rebuilt with executive.stealing from the trace header's
+  ``checker.tloss`` description (tloss.recording) when the header is given, else from the ``tloss``
+  records (the fraction's changes, taken as steps: a burst model then shows as its mean fraction).
+  ``Timeline.stolen_ticks(a, b)`` gives the exact stolen ticks in ``[a, b)``.
 """
 from __future__ import annotations
 
@@ -22,7 +29,12 @@ from executive.trace import KINDS
 
 from ..results import finite
 
-__all__ = ["Timeline", "build", "cpu_class", "fields_of", "first_seen_order", "finite", "INSTANT_KINDS"]
+__all__ = ["Timeline", "build", "cpu_class", "fields_of", "first_seen_order", "finite", "INSTANT_KINDS",
+           "stolen_model", "MAX_BURSTS"]
+
+MAX_BURSTS = 200_000
+"""At most this many bursts are drawn one by one in a window; beyond, the window's stolen time is
+drawn as smooth stretches (one per 2 s), which the renderers label as the mean fraction."""
 
 
 def fields_of(rec) -> dict:
@@ -62,9 +74,20 @@ class Timeline:
     passes: list = field(default_factory=list)     # {tick, job_id, elapsed_cs, ok, omitted, alarm, old_cntthrot}
     prio_changes: list = field(default_factory=list)  # {tick, job_id, name, old, new}
     end_tick: int = 0
+    stolen: list = field(default_factory=list)     # (start, end, fraction): bursts or smooth stretches
+    stolen_kind: str | None = None                 # "bursts", "smooth" or None (no stolen time)
+    stolen_source: str | None = None               # "header" or "records"
+    tloss_model: object = None                     # the executive.stealing model (None: none stolen)
 
     def seconds(self, tick) -> float:
         return ticks_to_seconds(tick)
+
+    def stolen_ticks(self, a: int, b: int) -> int:
+        """Ticks stolen in ``[a, b)``: ``(b - a) - (P(b) - P(a))`` of the run's TLOSS model (exact)."""
+        m = self.tloss_model
+        if m is None or b <= a:
+            return 0
+        return (b - a) - (m.P(b) - m.P(a))
 
 
 INSTANT_KINDS = ("alarm", "omission", "restart", "piptime", "p66_test", "touchdown", "prio",
@@ -288,8 +311,79 @@ class _Builder:
                 tl.counters[k] = inside
 
 
-def build(records, t_from: int | None = None, t_to: int | None = None) -> Timeline:
-    """The timeline of `records` between ticks t_from and t_to (default: the whole trace)."""
+def stolen_model(records, tloss: dict | None = None):
+    """``(model, source)``: the run's stolen-time model (executive.stealing), from a header's
+    ``checker.tloss`` description if given (source "header"), else rebuilt from the ``tloss`` records
+    as steps of the recorded fraction (source "records"); ``(None, None)`` if nothing is stolen."""
+    from executive.stealing import Constant, Profile, as_fraction
+
+    if tloss:
+        from ..check import tloss_from_description
+
+        try:
+            return tloss_from_description(tloss), "header"
+        except (KeyError, TypeError, ValueError, ZeroDivisionError):
+            pass                                      # a malformed description: use the records
+    points: list = []
+    for rec in records:
+        if rec[1] == "tloss":
+            f = fields_of(rec).get("fraction")
+            try:
+                fr = as_fraction(float(f or 0.0))
+            except (TypeError, ValueError):
+                continue
+            if not 0 <= fr < 1:
+                continue
+            if points and points[-1][0] < rec[0]:
+                points.append((rec[0], points[-1][1]))
+            elif points and points[-1][0] == rec[0]:
+                points.pop()
+            points.append((rec[0], fr))
+    if not points or all(f == 0 for _, f in points):
+        return None, None
+    if len(points) == 1 or all(f == points[0][1] for _, f in points):
+        return Constant(points[0][1]), "records"
+    return Profile(points), "records"
+
+
+def _stolen_segments(tl: Timeline, model) -> None:
+    """Fill ``tl.stolen``: bursts one by one (up to MAX_BURSTS), else stretches of the smooth model
+    between its changes (a ramp every 2 s), each with its exact stolen fraction."""
+    from executive.clock import TICKS_PER_SECOND
+    from executive.stealing import Bursts
+
+    t0, t1 = tl.t0, tl.t1
+    if model is None or t1 <= t0:
+        return
+    if isinstance(model, Bursts):
+        tl.stolen_kind = "bursts"
+        if model.b == 0:
+            return
+        k = max(0, (t0 - model.phase) // model.period)
+        first = model.phase + k * model.period
+        if (t1 - first) // model.period + 1 <= MAX_BURSTS:
+            s = first
+            while s < t1:
+                a, b = max(s, t0), min(s + model.b, t1)
+                if b > a:
+                    tl.stolen.append((a, b, 1.0))
+                s += model.period
+            return
+        edges = list(range(t0, t1, 2 * TICKS_PER_SECOND)) + [t1]
+    else:
+        tl.stolen_kind = "smooth"
+        edges = sorted({t0, t1} | {int(t) for t, _ in model.changes() if t0 < t < t1})
+    for a, b in zip(edges, edges[1:]):
+        stolen = tl.stolen_ticks(a, b)
+        if stolen > 0:
+            tl.stolen.append((a, b, stolen / (b - a)))
+
+
+def build(records, t_from: int | None = None, t_to: int | None = None, tloss: dict | None = None) -> Timeline:
+    """The timeline of `records` between ticks t_from and t_to (default: the whole trace).
+
+    ``tloss``: the header's ``checker.tloss`` description of the run's stolen-time model (optional;
+    without it the model is rebuilt from the ``tloss`` records)."""
     records = list(records)
     end = 0
     for r in records:
@@ -302,7 +396,10 @@ def build(records, t_from: int | None = None, t_to: int | None = None) -> Timeli
         t1 = t0
     builder = _Builder(Timeline(t0, t1, end_tick=end))
     builder.read(records)
-    return builder.finish()
+    tl = builder.finish()
+    tl.tloss_model, tl.stolen_source = stolen_model(records, tloss)
+    _stolen_segments(tl, tl.tloss_model)
+    return tl
 
 
 def first_seen_order(d: dict) -> list:

@@ -5,7 +5,10 @@ CPU (tid 1), one per interrupt vector, one per waitlist task, one per job name (
 slices), 8 core-set and 5 VAC occupancy tracks.  Async 'b'/'e' events (cat "job", id = job id)
 give each job instance's lifetime with its sleeps nested, since lifetimes overlap.  Instants:
 alarms, restarts, touchdown (global), P66 lateness tests, omissions and PIPTIME (on the "P66"
-track), PRIOCHNG (on the "PRIOCHNG" track).  Counters: pools in use, TLOSS %, throttle %.
+track), PRIOCHNG (on the "PRIOCHNG" track).  Counters: pools in use, TLOSS % (the recorded
+fraction), throttle %, and "stolen %", the stolen share of the processor from the run's model
+(100 during a burst and 0 between bursts for the discrete model).  Stolen time also has its own
+track "STOLEN" (tid 4): a slice per burst, or per stretch of a smooth model ("STOLEN 25 %").
 Timestamps are in microseconds: tick x 0.9765625, exact in binary floating point.
 """
 from __future__ import annotations
@@ -19,7 +22,7 @@ from .model import Timeline, cpu_class, first_seen_order
 
 US_PER_TICK = 1_000_000 / TICKS_PER_SECOND  # 0.9765625, exact in binary
 PID = 1
-TID_CPU, TID_P66, TID_PRIO = 1, 2, 3
+TID_CPU, TID_P66, TID_PRIO, TID_STOLEN = 1, 2, 3, 4
 
 
 def us(tick: int) -> float:
@@ -50,6 +53,8 @@ COUNTERS = {"pools": ("coresets", "vacs", "tasks"), "TLOSS %": ("tloss_pct",), "
 def _tracks(tl: Timeline) -> tuple[list, dict]:
     """The thread tracks in display order and the tid of each (kind, key)."""
     tracks: list[tuple[int, str]] = [(TID_CPU, "CPU"), (TID_P66, "P66"), (TID_PRIO, "PRIOCHNG")]
+    if tl.tloss_model is not None:
+        tracks.insert(1, (TID_STOLEN, "STOLEN"))
     tids: dict = {}
     tid = 10
     for kind, keys, label in (("rupt", sorted(tl.rupts), "RUPT {}"), ("task", first_seen_order(tl.tasks), "TASK {}"),
@@ -75,6 +80,10 @@ def _slices(tl: Timeline, tids: dict) -> list[dict]:
 
     for s, e, name, level, jid in tl.cpu:
         X(TID_CPU, s, e, name, cpu_class(name, level), {"level": level, "job_id": jid})
+    burst = tl.stolen_kind == "bursts"
+    for s, e, f in tl.stolen:
+        X(TID_STOLEN, s, e, "STOLEN" if burst and f == 1.0 else f"STOLEN {100 * f:.4g} %", "stolen",
+          {"fraction": f})
     for v, ivs in tl.rupts.items():
         for s, e in ivs:
             X(tids[("rupt", v)], s, e, v, "rupt")
@@ -141,6 +150,25 @@ def _counters(tl: Timeline) -> list[dict]:
     return ev
 
 
+def _stolen_counter(tl: Timeline) -> list[dict]:
+    """The "stolen %" counter: the stolen share at each change (0 between stretches and bursts)."""
+    ev: list[dict] = []
+    if tl.tloss_model is None:
+        return ev
+
+    def C(t, v):
+        if ev and ev[-1]["ts"] == us(t):
+            ev.pop()
+        if not ev or ev[-1]["args"]["stolen"] != v:
+            ev.append({"ph": "C", "pid": PID, "tid": 0, "ts": us(t), "name": "stolen %", "args": {"stolen": v}})
+
+    C(tl.t0, 0.0)
+    for s, e, f in tl.stolen:
+        C(s, 100 * f)
+        C(e, 0.0)
+    return ev
+
+
 def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
     """The Chrome Trace Events of a timeline: metadata, slices, lifetimes, instants, counters."""
     ev: list[dict] = [{"ph": "M", "pid": PID, "tid": 0, "name": "process_name", "args": {"name": "LGC"}}]
@@ -148,7 +176,7 @@ def events(tl: Timeline, meta: dict | None = None) -> list[dict]:
     for order, (t, name) in enumerate(tracks):
         ev.append({"ph": "M", "pid": PID, "tid": t, "name": "thread_name", "args": {"name": name}})
         ev.append({"ph": "M", "pid": PID, "tid": t, "name": "thread_sort_index", "args": {"sort_index": order}})
-    return ev + _slices(tl, tids) + _lifetimes(tl, tids) + _instants(tl) + _counters(tl)
+    return ev + _slices(tl, tids) + _lifetimes(tl, tids) + _instants(tl) + _counters(tl) + _stolen_counter(tl)
 
 
 def render(tl: Timeline, meta: dict | None = None) -> str:

@@ -2,9 +2,11 @@
 
 Rows: an event row (R restart, A alarm, O omission, T touchdown), the P66 lateness tests
 (o passed, X omitted, ! omitted with 01466), PIPTIME, the CPU holder (I interrupt, T task,
-D DAP, E Executive, J job, . idle), the CPU busy fraction (0-9 tenths, # all), each interrupt
-vector and task (| ran), each job name (# running most of the column, + running, - ready,
-z sleeping).  Then the legend and the list of alarms and omissions.
+D DAP, E Executive, J job, . idle, S stolen for at least half the column), the CPU busy fraction
+(0-9 tenths, # all; the holder's time, stolen cycles included), the STOLEN fraction (counter
+cycles, TLOSS: 0-9 tenths, # all, blank none; bursts show as bursts once a column is shorter than
+the burst period), each interrupt vector and task (| ran), each job name (# running most of the
+column, + running, - ready, z sleeping).  Then the legend and the list of alarms and omissions.
 """
 from __future__ import annotations
 
@@ -77,7 +79,7 @@ def _line(label, strip):
 
 EVENT_MARKS = {"restart": "R", "alarm": "A", "omission": "O", "touchdown": "T"}
 """The 'events' row: the letter of each instant kind shown there."""
-CPU_LETTERS = {"rupt": "I", "task": "T", "dap": "D", "exec": "E", "job": "J", "idle": "."}
+CPU_LETTERS = {"rupt": "I", "task": "T", "dap": "D", "exec": "E", "job": "J", "idle": ".", "stolen": "S"}
 NOTE_DETAILS = {
     "alarm": lambda f: f" ({f.get('how')})",
     "omission": lambda f: f" job {f.get('job_id')} CNTTHROT {f.get('old_cntthrot')}"
@@ -118,22 +120,32 @@ def _instant_lines(tl: Timeline, edges) -> list[str]:
             _line("PIPTIME", _mark_row(pip, edges, "| "))]
 
 
+def _tenths(frac: float) -> str:
+    return "#" if frac >= 0.999 else str(min(9, int(frac * 10)))
+
+
 def _cpu_lines(tl: Timeline, edges) -> list[str]:
     occ = _occupancy(tl.cpu, edges, key=lambda iv: cpu_class(iv[2], iv[3]))
-    cpu_row, busy_row = [], []
+    cpu_row, busy_row, stolen_row = [], [], []
     for i, d in enumerate(occ):
         width_i = max(1, edges[i + 1] - edges[i])
+        stolen = tl.stolen_ticks(edges[i], edges[i + 1])
+        stolen_row.append(_tenths(stolen / width_i) if stolen else " ")
         if not d:
-            cpu_row.append(" ")
+            cpu_row.append("S" if stolen * 2 >= width_i and stolen else " ")
             busy_row.append(" ")
             continue
         busy = sum(v for k, v in d.items() if k != "idle")
         non_idle = {k: v for k, v in d.items() if k != "idle"}
         top = max(non_idle, key=lambda k: (non_idle[k], k)) if busy * 2 >= sum(d.values()) and non_idle else "idle"
+        if stolen * 2 >= width_i:
+            top = "stolen"
         cpu_row.append(CPU_LETTERS[top])
-        frac = busy / width_i
-        busy_row.append("#" if frac >= 0.999 else str(min(9, int(frac * 10))))
-    return [_line("CPU", "".join(cpu_row)), _line("CPU busy", "".join(busy_row))]
+        busy_row.append(_tenths(busy / width_i))
+    lines = [_line("CPU", "".join(cpu_row)), _line("CPU busy", "".join(busy_row))]
+    if tl.tloss_model is not None:
+        lines.append(_line("STOLEN", "".join(stolen_row)))
+    return lines
 
 
 def _job_char(d: dict, w: int) -> str:
@@ -162,7 +174,8 @@ def _legend_lines(width: int) -> list[str]:
     return ["",
             "legend: events R restart A alarm O omission T touchdown | P66 o ok X omitted "
             "! omitted+01466"[:width],
-            "CPU I interrupt T task D DAP E Executive J job . idle | busy 0-9 tenths # full"[:width],
+            "CPU I interrupt T task D DAP E Executive J job . idle S stolen | busy 0-9 tenths # full"[:width],
+            "STOLEN counter cycles (TLOSS) 0-9 tenths of the column # all"[:width],
             "jobs # running + partly running - ready z sleeping | rupt/task | ran"[:width]]
 
 
@@ -174,6 +187,14 @@ def _note_lines(tl: Timeline, width: int) -> list[str]:
     if len(notable) > NOTES_SHOWN:
         lines.append(f"... and {len(notable) - NOTES_SHOWN} more")
     return lines
+
+
+def _stolen_note(tl: Timeline) -> str:
+    """One line naming the stolen-time model drawn and where it came from."""
+    m = tl.tloss_model
+    what = m.describe() if hasattr(m, "describe") else type(m).__name__
+    src = "the trace header" if tl.stolen_source == "header" else "the tloss records (as steps)"
+    return f"stolen time: {what}, from {src}"
 
 
 def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
@@ -188,5 +209,7 @@ def render(tl: Timeline, title: str = "", width: int = WIDTH) -> str:
     lines += _cpu_lines(tl, edges)
     lines += _track_lines(tl, edges)
     lines += _legend_lines(width)
+    if tl.stolen_kind:
+        lines.append(_stolen_note(tl)[:width])
     lines += _note_lines(tl, width)
     return "\n".join(l.rstrip() for l in lines) + "\n"

@@ -8,6 +8,8 @@ to 0.5 ns, monotonic).  Signals (scope.name):
 - ``lgc.job.<name>`` (string: run, ready, sleep or empty; over all instances of the name) and
   ``lgc.job.<name>_prio`` (integer: PRIO of the latest instance, octal value as int);
 - ``lgc.pools.coresets|vacs|tasks`` (integer), ``lgc.tloss_pct``, ``lgc.throttle_pct`` (real);
+- ``lgc.cpu.stolen_pct`` (real): the stolen share of the processor from the run's model (100 during
+  a burst, 0 between; a smooth model's fraction over each stretch), when the run stole time;
 - ``lgc.event.alarm`` / ``omission`` / ``restart`` / ``piptime`` / ``touchdown`` (event) with
   ``lgc.event.alarm_code`` (string) and ``lgc.event.p66_pass`` (string: ok, late, omitted,
   omitted_01466).
@@ -71,6 +73,11 @@ def render(tl: Timeline, meta: dict | None = None) -> str:
         if tl.cpu:
             add(tl.cpu[-1][1], holder, "")
             add(tl.cpu[-1][1], level, 0)
+        if tl.tloss_model is not None:
+            stolen = w.register_var("lgc.cpu", "stolen_pct", "real", init=0.0)
+            for s, e, f in tl.stolen:
+                add(s, stolen, 100.0 * f)
+                add(e, stolen, 0.0)
         for group, d in (("lgc.rupt", tl.rupts), ("lgc.task", tl.tasks)):
             for n in sorted(d, key=str):
                 v = w.register_var(group, ident(n), "wire", size=1, init=0)
