@@ -9,8 +9,8 @@ the first READACCS, is a lead-in, and the last one may be cut short by the end o
 - ``windows(records) -> [(start, end, {(level, name): ticks})]``: the ledger windows in time order;
 - ``budget(records, meta=None) -> dict``: the budget of one run: for each activity (and each level)
   its mean and its largest share of a full cycle, and the margin left (the idle loop's share: its
-  mean and its smallest).  Left out of the statistics, and listed in ``left_out``: the lead-in and
-  any window shorter than a cycle.  A run with no full cycle is budgeted over all its windows;
+  mean and its smallest).  Left out of the statistics, and listed in ``left_out``: the lead-in (the
+  window from tick 0, when there are others) and any window shorter than a cycle.  A run with no full cycle is budgeted over all its windows;
 - ``table(budgets) -> str``: the human table of one or more budgets (one column per TLOSS level),
   rounded to 0.1 % of a cycle;
 - ``plot(budgets, path, title)``: the stacked plot of the mean shares against TLOSS (matplotlib);
@@ -78,7 +78,7 @@ def budget(records, meta: dict | None = None) -> dict:
     used, left_out = [], []
     for w in ws:
         s, e, _ = w
-        if s == 0 and len(ws) > 1 and e <= cycle:
+        if s == 0 and len(ws) > 1:
             left_out.append({"start_s": _s(s), "end_s": _s(e), "why": "lead-in before the first READACCS"})
         elif e - s < cycle:
             left_out.append({"start_s": _s(s), "end_s": _s(e), "why": "shorter than a cycle (end of the run)"})
