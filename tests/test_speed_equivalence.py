@@ -8,6 +8,10 @@ History of regenerations (each with the reason, and what was shown to stay the s
 - issue 12 (the CPU budget per guidance cycle): the runner closes a ledger window at every nominal
   READACCS time (2 s); again only ``cpu`` records changed: ``schedule_sha256`` and both summaries are
   the same as before for every case.
+- issue 12 (the CPU budget in the summary): the summaries gained ``cpu.by_level`` and
+  ``cpu.by_activity`` (tloss.metrics, from the ``cpu`` records); with those two keys removed both
+  summaries equal the previous fixtures' exactly, and ``trace_sha256``, ``schedule_sha256``, the
+  record counts, kinds, head and tail are unchanged for every case (the trace did not change).
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
