@@ -140,8 +140,7 @@ def table(budgets: list[dict]) -> str:
     b0 = budgets[0]
     head = " / ".join(str(b0[k]) for k in ("scenario", "program") if b0.get(k)) or "CPU budget"
     seed = f", seed {b0['seed']}" if b0.get("seed") is not None else ""
-    lines = [f"CPU budget: {head}{seed}: share of each {b0['cycle_s']:g}-s guidance cycle in %, "
-             f"mean (largest) over the cycles"]
+    lines = [f"CPU budget: {head}{seed}: % of each {b0['cycle_s']:g}-s guidance cycle, mean (largest)"]
     names: dict[tuple[str, str], float] = {}
     for b in budgets:
         for a in b["activities"]:
@@ -167,6 +166,8 @@ def table(budgets: list[dict]) -> str:
     for (n, lv), r in zip(labels, cells):
         line = f"{n:<{nw}}  {lv:<{lw}}" + "".join(f"  {c:>{w}}" for c, w in zip(r, cw))
         lines.append(line.rstrip())
+    lines.append("EXEC is the Executive's overhead (job level), DUMMYJOB the idle loop, STOLEN the counter "
+                 "cycles (TLOSS)")
     notes = {(o["why"], round(o["start_s"], 3), round(o["end_s"], 3)) for b in budgets for o in b["left_out"]}
     if notes:
         lines.append("left out of the cycles: " + "; ".join(
