@@ -2,8 +2,9 @@
 
 Rows: an event row (R restart, A alarm, O omission, T touchdown), the P66 lateness tests
 (o passed, X omitted, ! omitted with 01466), PIPTIME, the CPU holder (I interrupt, T task,
-D DAP, E Executive, J job, . idle, S stolen for at least half the column), the CPU busy fraction
-(0-9 tenths, # all; the holder's time, stolen cycles included), the STOLEN fraction (counter
+D DAP, E Executive, J job, . idle, S a burst of stolen time over at least half the column; with a
+smooth TLOSS model the stolen cycles are spread evenly and the row keeps the holder), the CPU busy
+fraction (0-9 tenths, # all; the holder's time, stolen cycles included), the STOLEN fraction (counter
 cycles, TLOSS: 0-9 tenths, # all, blank none; bursts show as bursts once a column is shorter than
 the burst period), each interrupt vector and task (| ran), each job name (# running most of the
 column, + running, - ready, z sleeping).  Then the legend and the list of alarms and omissions.
@@ -127,18 +128,19 @@ def _tenths(frac: float) -> str:
 def _cpu_lines(tl: Timeline, edges) -> list[str]:
     occ = _occupancy(tl.cpu, edges, key=lambda iv: cpu_class(iv[2], iv[3]))
     cpu_row, busy_row, stolen_row = [], [], []
+    bursts = tl.stolen_kind == "bursts"
     for i, d in enumerate(occ):
         width_i = max(1, edges[i + 1] - edges[i])
         stolen = tl.stolen_ticks(edges[i], edges[i + 1])
         stolen_row.append(_tenths(stolen / width_i) if stolen else " ")
         if not d:
-            cpu_row.append("S" if stolen * 2 >= width_i and stolen else " ")
+            cpu_row.append("S" if bursts and stolen and stolen * 2 >= width_i else " ")
             busy_row.append(" ")
             continue
         busy = sum(v for k, v in d.items() if k != "idle")
         non_idle = {k: v for k, v in d.items() if k != "idle"}
         top = max(non_idle, key=lambda k: (non_idle[k], k)) if busy * 2 >= sum(d.values()) and non_idle else "idle"
-        if stolen * 2 >= width_i:
+        if bursts and stolen * 2 >= width_i:
             top = "stolen"
         cpu_row.append(CPU_LETTERS[top])
         busy_row.append(_tenths(busy / width_i))
