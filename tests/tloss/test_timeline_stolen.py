@@ -68,6 +68,15 @@ def test_without_the_header_bursts_are_their_mean_fraction(bursts):
     assert tl.stolen[0][2] == pytest.approx(0.15, abs=1e-4)
 
 
+def test_render_takes_the_model_on_its_own(bursts):
+    """``timeline.render(..., tloss=desc)``: the description without a header (what `tloss timeline`
+    can pass for a run it makes itself)."""
+    records, header = bursts
+    d = _html_data(timeline.render("html", records, W0, W1, meta={"scenario": "x"},
+                                   tloss=header["checker"]["tloss"]))
+    assert len(next(r for r in d["rows"] if r["label"] == "STOLEN")["slices"]) == 10
+
+
 def test_constant_is_one_stretch_of_its_fraction(constant):
     records, header = constant
     tl = model.build(records, W0, W1, tloss=header["checker"]["tloss"])

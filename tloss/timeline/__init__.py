@@ -16,14 +16,15 @@ def tloss_description(meta: dict | None) -> dict | None:
 
 
 def render(fmt: str, records, t_from: int | None = None, t_to: int | None = None,
-           meta: dict | None = None) -> str:
+           meta: dict | None = None, tloss: dict | None = None) -> str:
     """The report of `records` (executive.trace tuples) in format `fmt`, between ticks.
 
     ``meta``: the run's description shown in the report; when it is the trace header (``tloss run
-    --trace``), its ``checker.tloss`` gives the exact stolen-time model (bursts drawn as bursts)."""
+    --trace``), its ``checker.tloss`` gives the exact stolen-time model (bursts drawn as bursts);
+    ``tloss``: that description given on its own (tloss.recording.describe_tloss), which wins."""
     if fmt == "csv":
         return csvfmt.render(records, t_from, t_to)
-    tl = model.build(records, t_from, t_to, tloss=tloss_description(meta))
+    tl = model.build(records, t_from, t_to, tloss=tloss or tloss_description(meta))
     if fmt == "text":
         title = " / ".join(str(meta[k]) for k in ("scenario", "program") if meta and meta.get(k))
         if meta and meta.get("tloss_percent") is not None:
