@@ -255,6 +255,8 @@ def plot(budgets: list[dict], path: str, title: str = "") -> list[str]:
             for y, lab, c in zip(ys, labels, cols):
                 ax.bar(x, y, bottom=bottom, label=lab, color=c, width=4, edgecolor="white", linewidth=0.3)
                 bottom += y[0]
+            ax.set_xticks(x, [f"{x[0]:g}"])
+            ax.set_xlim(x[0] - 4, x[0] + 4)
         ax.set_xlabel("TLOSS (% of processor time stolen)")
         ax.set_ylabel("mean share of a 2-s guidance cycle (%)")
         ax.set_ylim(0, 100)
