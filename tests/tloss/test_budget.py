@@ -104,10 +104,12 @@ def _real(tloss, duration_s=9.0, scenario="apollo13-p66"):
     return summary, tr.records
 
 
-@settings(max_examples=6, deadline=None)
-@given(tloss=st.floats(min_value=0.0, max_value=45.0, allow_nan=False))
-def test_shares_sum_to_one_on_real_runs(tloss):
-    summary, records = _real(tloss)
+@settings(max_examples=25, deadline=None)
+@given(tloss=st.floats(min_value=0.0, max_value=60.0, allow_nan=False, exclude_max=True),
+       scenario=st.sampled_from(["apollo13-p66", "hover-lr-bypassed", "restart-burst"]))
+def test_shares_sum_to_one_on_real_runs(tloss, scenario):
+    """Real runs of 9 s (restart-burst restarts at 10 s: 11 s for it) at a random constant TLOSS."""
+    summary, records = _real(tloss, 11.0 if scenario == "restart-burst" else 9.0, scenario)
     cpu = summary["cpu"]
     assert sum(cpu["by_level"].values()) == pytest.approx(1.0, abs=1e-12)
     assert sum(a["share"] for a in cpu["by_activity"]) == pytest.approx(1.0, abs=1e-12)
@@ -116,7 +118,8 @@ def test_shares_sum_to_one_on_real_runs(tloss):
     assert cpu["by_level"]["stolen"] == cpu["stolen_ticks"] / cpu["elapsed_ticks"]
     assert cpu["by_level"]["idle"] == cpu["idle_ticks"] / cpu["elapsed_ticks"]
     b = budget.budget(records, summary)
-    assert b["cycles"] == 3                       # 9 s: lead-in 0-2 s, cycles from 2, 4, 6 s, 8-9 s left out
+    # 9 s: lead-in 0-2 s, cycles from 2, 4, 6 s, 8-9 s left out; 11 s: one cycle more
+    assert b["cycles"] == (4 if scenario == "restart-burst" else 3)
     assert sum(a["mean"] for a in b["activities"]) == pytest.approx(1.0, abs=1e-12)
     assert sum(v["mean"] for v in b["levels"].values()) == pytest.approx(1.0, abs=1e-12)
     assert b["margin"]["mean"] == b["levels"]["idle"]["mean"]
