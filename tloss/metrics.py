@@ -65,6 +65,7 @@ class _Tally:
         self.tests = self.omissions = self.throttlings = self.restarts = self.rod_max = 0
         self.late: list[float] = []
         self.alarms: list[dict] = []
+        self.ledger: dict[tuple[int, str], int] = {}   # (level, name) -> ticks, from the cpu records
         self.in_rod: set[int] = set()
         self.touchdown = self.cpu = None
         self.fcs: list[float] = []
@@ -76,7 +77,6 @@ class _Tally:
         self.p64_fc: list[float] = []
         self.p64_yaw: list[tuple] = []
         self.piptime_s = None
-        self.ledger: dict[tuple[int, str], int] = {}
 
     def piptime(self, tick, name, data):
         self.piptime_s = data[0] / 100.0
@@ -132,6 +132,12 @@ class _Tally:
     def job_gone(self, tick, name, data):
         self.in_rod.discard(data[0])
 
+    def cpu_(self, tick, name, data):
+        """One activity's ticks in one accounting window (executive.accounting), summed over the run."""
+        level, ticks = data[0], data[1]
+        key = (level, name)
+        self.ledger[key] = self.ledger.get(key, 0) + ticks
+
     def touchdown_(self, tick, name, data):
         if self.touchdown is None:
             self.touchdown = {"t_s": round(_s(tick), 6), "vz_mps": round(data[0], 6),
@@ -143,17 +149,11 @@ class _Tally:
                     "stolen": stolen / elapsed if elapsed else 0.0,
                     "busy_ticks": busy, "idle_ticks": idle, "stolen_ticks": stolen, "elapsed_ticks": elapsed}
 
-    def cpu_(self, tick, name, data):
-        """One activity's ticks in one accounting window (executive.accounting), summed over the run."""
-        level, ticks = data[0], data[1]
-        key = (level, name)
-        self.ledger[key] = self.ledger.get(key, 0) + ticks
-
-    HANDLERS = {"piptime": piptime, "p64_pass": p64_pass, "p64_throttle": p64_throttle, "p64_yaw": p64_yaw_,
+    HANDLERS = {"cpu": cpu_,
+                "piptime": piptime, "p64_pass": p64_pass, "p64_throttle": p64_throttle, "p64_yaw": p64_yaw_,
                 "p64_handover": p64_handover_, "p66_test": p66_test, "omission": omission,
                 "throttle": throttle, "alarm": alarm, "restart": restart, "rodcomp": rodcomp,
-                "flush": job_gone, "job_end": job_gone, "touchdown": touchdown_, "account": account,
-                "cpu": cpu_}
+                "flush": job_gone, "job_end": job_gone, "touchdown": touchdown_, "account": account}
 
     def p64(self) -> dict | None:
         """The P64 figures, or None for a run that never was in P64."""
