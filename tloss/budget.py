@@ -16,12 +16,14 @@ the first READACCS, is a lead-in, and the last one may be cut short by the end o
 - ``plot(budgets, path, title)``: the stacked plot of the mean shares against TLOSS (matplotlib);
 - ``summary_lines(cpu) -> [str]``: the short rounded budget of the run summary (``tloss run``).
 
-Shares are fractions of a cycle's ticks (0..1) in JSON, at full precision; a level's share is the
-sum of its activities' (``EXEC``, the Executive's overhead, is at job level).
+Shares are fractions of a cycle's ticks (0..1) in JSON, at full precision (means are computed
+exactly from the integer ticks and rounded once); a level's share is the sum of its activities'
+(``EXEC``, the Executive's overhead, is at job level).
 """
 from __future__ import annotations
 
 import os
+from fractions import Fraction
 
 from executive.clock import TICKS_PER_SECOND
 
@@ -97,24 +99,25 @@ def budget(records, meta: dict | None = None) -> dict:
     for s, e, led in used:
         n = e - s
         for k in keys:
-            shares[k].append((led.get(k, 0) / n, s))
+            shares[k].append((Fraction(led.get(k, 0), n), s))
         for w in LEVELS:
-            level_shares[w].append(sum(t for k, t in led.items() if level_word(k[0]) == w) / n)
+            level_shares[w].append(Fraction(sum(t for k, t in led.items() if level_word(k[0]) == w), n))
     acts = []
     for k in keys:
         xs = shares[k]
         top = max(xs, key=lambda x: (x[0], -x[1]))
-        acts.append({"name": k[1], "level": level_word(k[0]), "mean": sum(x for x, _ in xs) / len(xs),
-                     "max": top[0], "max_at_s": _s(top[1]), "run": run_total[k] / run_ticks})
+        acts.append({"name": k[1], "level": level_word(k[0]), "mean": float(sum(x for x, _ in xs) / len(xs)),
+                     "max": float(top[0]), "max_at_s": _s(top[1]), "run": run_total[k] / run_ticks})
     acts.sort(key=lambda a: (-a["mean"], -a["max"], a["name"]))
-    idle = [(sum(t for k, t in led.items() if level_word(k[0]) == "idle") / (e - s), s) for s, e, led in used]
+    idle = [(Fraction(sum(t for k, t in led.items() if level_word(k[0]) == "idle"), e - s), s) for s, e, led in used]
     low = min(idle, key=lambda x: (x[0], x[1]))
     return {"scenario": meta.get("scenario"), "program": meta.get("program"),
             "tloss_percent": meta.get("tloss_percent"), "seed": meta.get("seed"),
             "cycle_s": _s(cycle), "cycles": len(used), "left_out": left_out,
             "activities": acts,
-            "levels": {w: {"mean": sum(v) / len(v), "max": max(v)} for w, v in level_shares.items()},
-            "margin": {"mean": sum(x for x, _ in idle) / len(idle), "min": low[0], "min_at_s": _s(low[1])}}
+            "levels": {w: {"mean": float(sum(v) / len(v)), "max": float(max(v))} for w, v in level_shares.items()},
+            "margin": {"mean": float(sum(x for x, _ in idle) / len(idle)), "min": float(low[0]),
+                       "min_at_s": _s(low[1])}}
 
 
 def _pc(x: float) -> str:

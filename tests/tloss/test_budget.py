@@ -123,7 +123,7 @@ def test_shares_sum_to_one_on_real_runs(tloss, scenario):
     assert sum(a["mean"] for a in b["activities"]) == pytest.approx(1.0, abs=1e-12)
     assert sum(v["mean"] for v in b["levels"].values()) == pytest.approx(1.0, abs=1e-12)
     assert b["margin"]["mean"] == b["levels"]["idle"]["mean"]
-    assert all(a["max"] >= a["mean"] - 1e-15 and a["mean"] >= 0 for a in b["activities"])   # mean of equal floats may round up
+    assert all(a["max"] >= a["mean"] >= 0 for a in b["activities"])   # exact means: never above the largest
 
 
 def test_constant_tloss_is_exactly_its_share_of_every_cycle():
