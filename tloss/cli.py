@@ -416,13 +416,21 @@ def cmd_budget(args) -> int:
             raise InputError(str(e)) from None
         budgets.append(budget.budget(records, header))
     else:
+        from .progress import RichProgress
+
         levels = [None] if args.tloss is None else [float(fmt(v)) for v in parse_grid(args.tloss)]
         r = _runner()
-        for level in levels:
-            cfg = _build_config(args, level, args.seed)
-            trace = Trace(detail=False)
-            summary = r.run(cfg, trace=trace)
-            budgets.append(budget.budget(trace.records, _meta(summary)))
+        cfgs = [_build_config(args, level, args.seed) for level in levels]   # every level checked first
+        progress = RichProgress("budget", enabled=None if len(cfgs) > 1 else False)
+        progress.start(len(cfgs), 0)
+        try:
+            for cfg in cfgs:
+                trace = Trace(detail=False)
+                summary = r.run(cfg, trace=trace)
+                budgets.append(budget.budget(trace.records, _meta(summary)))
+                progress.advance(1)
+        finally:
+            progress.stop()
     if args.plot:
         b0 = budgets[0]
         title = " / ".join(str(b0[k]) for k in ("scenario", "program") if b0.get(k))
