@@ -15,11 +15,13 @@ Records come out in non-decreasing tick order.  Two classes of record exist:
   tracing is on.  With it off, the emit sites cost one attribute test each.
 
 A trace can be kept in memory (``records``) and/or streamed to a sink (a callable taking one
-record), which is how long runs keep bounded memory (see ``tloss.tracefile``).
+record), which is how long runs keep bounded memory (see ``executive.tracefile``).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+__all__ = ["Kind", "KINDS", "SUMMARY_KINDS", "RESERVED_KINDS", "Trace", "as_dict"]
 
 
 @dataclass(frozen=True)
@@ -61,7 +63,6 @@ _K = [
     Kind("vacrleas", ("job_id",), True,
          "VACRLEAS (Luminary 173 on): the job gave its VAC back and is a NOVAC job from now on"),
     Kind("pools", ("coresets", "vacs", "tasks"), False, "pool occupancy after a change"),
-    Kind("idle", ("ticks",), False, "DUMMYJOB ran for `ticks` of processor time (emitted when it ends)"),
     # --- waitlist --------------------------------------------------------------------------------
     Kind("task_sched", ("task_id", "due", "delay_cs"), True,
          "WAITLIST/TWIDDLE/VARDELAY/FIXDELAY: task `name` due at tick `due`"),
@@ -95,6 +96,11 @@ _K = [
     Kind("crew", ("what",), True, "a crew input from the scenario's event script"),
     Kind("touchdown", ("vz_mps", "vh_mps", "tilt_deg"), True, "a footpad reached the surface"),
     Kind("dap_bailout", (), True, "T5RUPT found the DAP still running"),
+    Kind("cpu", ("level", "ticks", "window_start", "window_end"), True,
+         "the CPU ledger of one accounting window (executive.accounting): activity `name` (a job, "
+         "'TASK:<task>', 'RUPT:<vector>', 'JASK:T5', 'EXEC' for Executive overhead, 'DUMMYJOB', 'STOLEN') "
+         "at level 0 stolen, 1 interrupt, 2 jask, 3 job, 4 idle had `ticks` of the window "
+         "[window_start, window_end); a window's records add up to its length"),
     # --- end of run ------------------------------------------------------------------------------
     Kind("account", ("busy", "idle", "stolen", "elapsed"), True,
          "processor-time totals in ticks at the end of the run: busy + idle + stolen = elapsed"),
@@ -102,6 +108,9 @@ _K = [
 
 KINDS: dict[str, Kind] = {k.name: k for k in _K}
 SUMMARY_KINDS = frozenset(k.name for k in _K if k.summary)
+RESERVED_KINDS: frozenset[str] = frozenset()
+"""Kinds declared for readers although nothing emits them yet (each with the reason in its doc);
+every other kind has an emit site (tests/executive/test_tracefile.py checks both ways)."""
 
 
 class Trace:
