@@ -148,6 +148,16 @@ class DapState:
     jask_in_progress: bool = False                               # DAPZRUPT > 0
     idler_job_requested: bool = False                            # RCSFLAGS bit 13
     downtork: list = field(default_factory=lambda: [0.0] * 6)    # DOWNTORK (+/- per axis, jet-s)
+    # --- display and U,V working words
+    needle_init: int = 0                                         # RCSFLAGS bits 3,2: 4 first NEEDLER pass, 2 second, 0 run
+    ak: list = field(default_factory=lambda: [0.0, 0.0, 0.0])    # AK, AK1, AK2 (needle inputs, rad)
+    uv_errors: list = field(default_factory=lambda: [0.0, 0.0])  # UERROR, VERROR (rad)
+    uv_rates: list = field(default_factory=lambda: [0.0, 0.0])   # OMEGAU, OMEGAV (rate errors, rad/s)
+    sensetyp: int = 0                                            # SENSETYP (0 in a DPS burn without translation)
+    snuffbit: bool = False                                       # FLAGWRD5 SNUFFBIT (spec open question 5: clear)
+    apsflag: bool = False                                        # FLGWRD10 APSFLAG (descent: clear)
+    firefct_p: float = 0.0                                       # FIREFCT of the last P TJETLAW call (rad)
+    last_zones: dict = field(default_factory=dict)               # axis -> TJETLAW zone of the last call (diagnostic)
 
 
 def fresh_start() -> DapState:

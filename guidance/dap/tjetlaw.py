@@ -117,9 +117,10 @@ def tjetlaw(e: float, edot: float, law: AxisLaw, flat: float, zone3lim: float, t
         tto = edot * law.inv_anet[s + 2 * m]
         return tto
 
-    def zone1(tto: float, ff: float, zone: str, segment_prefix: str) -> TjetResult:
+    def zone1(tto: float, h_base: float, ff: float, zone: str, segment_prefix: str) -> TjetResult:
+        """ZONE1 entered with h_base in A: FIREFCT + FLAT from ZON1,2,3, FIREFCT from JETSON."""
         rot = -rotsense
-        h = (ff - law.axisdist[s]) * law.accfct[s + 2 * m]
+        h = (h_base - law.axisdist[s]) * law.accfct[s + 2 * m]
         if (C.TJMAX_S - tto) ** 2 / 2.0 <= h:
             return finish(C.FULLTIME_WORD, zone + "_FULLTIME", segment_prefix + "_FULLTIME", rot, numbert, ff)
         if h <= C.H_SMALL_S2:
@@ -133,7 +134,7 @@ def tjetlaw(e: float, edot: float, law: AxisLaw, flat: float, zone3lim: float, t
         if tto - C.TJMAX_S > 0.0:
             return finish(C.FULLTIME_WORD, "Z123_FULLTIME", "TJETLAW_Z123_FULLTIME", rot, numbert, firefct)
         if firefct + flat <= 0.0:
-            return zone1(tto, firefct, "ZONE1", "TJETLAW_ZONE1")
+            return zone1(tto, firefct + flat, firefct, "ZONE1", "TJETLAW_ZONE1")
         if tto - zone3lim <= 0.0:                         # Zone 3: one-jet minimum impulse
             word = C.ZONE3_PULSE_WORD if edot > 0.0 else 0
             return finish(word, "ZONE3", "TJETLAW_ZONE3", rot, numbert, firefct)
@@ -162,7 +163,7 @@ def tjetlaw(e: float, edot: float, law: AxisLaw, flat: float, zone3lim: float, t
             if tto - C.TJMAX_S > 0.0:
                 return finish(C.FULLTIME_WORD, "ZONE4_JETSON_FULLTIME", "TJETLAW_JETSON_FULLTIME", -rotsense,
                               numbert, firefct)
-            return zone1(tto, firefct, "ZONE4_JETSON_ZONE1", "TJETLAW_JETSON_ZONE1")
+            return zone1(tto, firefct, firefct, "ZONE4_JETSON_ZONE1", "TJETLAW_JETSON_ZONE1")
         return finish(0, "ZONE4_JETSON_COAST", "TJETLAW_JETSON_COAST", rotsense, numbert, firefct)
 
     # Zone 5: fire with the rate (f = 1 - s)
