@@ -172,7 +172,7 @@ def one_over_accs(state: DapState, mass_kg: float, thrust_n: float, useqrjts: bo
     """1/ACCS (descent, LM alone).  thrust_n is the engine thrust the PIPAs saw over the last 2 s (the
     listing's ABDELV is that thrust acceleration, cm/s^2); useqrjts, when given, is the USEQRJTS bit SERVICER
     sets just before (USEGTS/USEJETS)."""
-    segments = ["1/ACCS"]
+    segments = ["ONE_OVER_ACCS"]
     if useqrjts is not None:
         state.useqrjts = bool(useqrjts)
     low = C.HIASCENT_KG + C.LODESCNT_KG
@@ -191,13 +191,14 @@ def one_over_accs(state: DapState, mass_kg: float, thrust_n: float, useqrjts: bo
     if state.useqrjts or state.t5adr != "PAXIS":      # DOWNGTS
         state.allowgts = 0
         state.ingts = 0
-        segments.append("1/ACCS_DOWNGTS")
+        segments.append("ONE_OVER_ACCS_DOWNGTS")
     elif state.ingts <= 0:
         timegmbl(state)
         ran_timegmbl = True
         segments.append("TIMEGMBL")
+    else:
+        segments.append("ONE_OVER_ACCS_INGTS")               # GTS in control: straight on to 1/ACCONT
     one_over_accont(state)
-    segments.append("1/ACCONT")
     state.accsokay = True
     return AccsResult(tuple(segments), lemmass, clamped, state.channel12, drive_of_channel12(state.channel12),
                       tuple(state.gimbal_timer), ran_timegmbl)

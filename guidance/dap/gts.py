@@ -139,6 +139,7 @@ def pretimck(state: DapState) -> list:
         t = state.gimbal_timer[axis]
         if t > 0:
             state.gimbal_timer[axis] = t - 1
+            segments.append("GIMBAL_TIMER_DOWN")
         elif t == 0:
             state.negu[axis] = 0
             state.accdot_signed[axis] = 0.0

@@ -259,15 +259,15 @@ def _shutdown(state: DapState) -> None:
 
 def _chekbits(state: DapState, inputs: PassInputs, front: list, cdu) -> bool:
     """CHEKBITS/ALTDSPLY/CHEKMORE.  Appends the front segments; True if the DAP may stay on."""
-    front.append("CHEKBITS")
     if inputs.mode == "OFF":
         _errors(state, cdu)
-        front.append("MOREIDLE")
+        front += ["CHEKBITS_OFF", "MOREIDLE"]
         return False
     if not inputs.imu_usable:
         state.needle_init = 4                         # RCSFLAGS bit 3: re-initialise the needles
+        front.append("CHEKBITS_IMU")
         return False
-    front.append("ALTDSPLY")
+    front += ["CHEKBITS", "ALTDSPLY"]
     state.dsplyalt = not state.dsplyalt
     if state.dsplyalt:
         if state.needle_init == 4:
@@ -275,7 +275,7 @@ def _chekbits(state: DapState, inputs: PassInputs, front: list, cdu) -> bool:
             front.append("NEEDLER_INIT")
         elif state.needle_init == 2:
             state.needle_init = 0
-            front.append("NEEDLER_INIT")
+            front.append("NEEDLER_ENABLE")
         else:
             front.append("NEEDLER")
     else:
@@ -304,7 +304,7 @@ def _dapidler(state: DapState, inputs: PassInputs) -> PassResult:
         return _result(state, "DAPIDLER", front, (), False, True, novac=novac)
     if not state.accsokay:
         _errors(state, cdu)
-        front += ["MOREIDLE", "SHUTDOWN"]
+        front += ["DAPIDLER_WAIT", "MOREIDLE", "SHUTDOWN"]
         _shutdown(state)
         return _result(state, "DAPIDLER", front, (), False, True, novac=novac)
     startdap(state, inputs.cdu)
@@ -337,7 +337,7 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
     front.append("CDU_SAMPLE_RAMP")
     if state.callgmbl:
         acdt_c12(state)
-        front.append("ACDT+C12")
+        front.append("ACDT_C12")
     front.append("PAXFILT")
     state.jask_in_progress = True
     segments: list = []
@@ -356,9 +356,8 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
     else:
         segments.append("CHKVISFZ")                   # no translation: NEXTP := 0
         state.nextp = 0
-        if inputs.mode == "AUTO" and state.xovinhib:
-            segments.append("STATE_LOGIC")
-        else:
+        segments.append("STATE_LOGIC")
+        if inputs.mode != "AUTO" or not state.xovinhib:
             segments.append("DETENTCK")               # P66 (XOVINHIB clear) or attitude hold: stick in detent
         # PURGENCY
         _errors(state, cdu_late)
@@ -391,13 +390,18 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
         rcs = False
         gts = True
     elif state.cotroler == 0:
-        segments.append("TRYGTS")
-        if state.useqrjts or state.allowgts <= 0:
+        if state.useqrjts:
             rcs = True
+            segments.append("TRYGTS_USEJETS")
+        elif state.allowgts <= 0:
+            rcs = True
+            segments.append("TRYGTS_NOTALLOWED")
         elif state.channel5 == 0:
             rcs, gts = False, True
+            segments.append("TRYGTS_GTS")
         else:
             rcs = True
+            segments.append("TRYGTS_JETSON")
             if state.ingts > 0:                       # CHKINGTS: GTS was in control, jets now on
                 timegmbl(state)
                 segments.append("CHKINGTS_TIMEGMBL")

@@ -106,13 +106,15 @@ def pjetslec(state: DapState, numbert: int):
     write_p(state, poly)
     if abstj >= P_LONG_COUNTS:
         return ["P_LONG_FIRING"], (), False
+    segments = ["P_SHORT_FIRING"]
     if abstj < MIN_COUNTS:
         abstj = MIN_COUNTS
         state.tj[0] = MIN_COUNTS if rotindex else -MIN_COUNTS
+        segments.append("P_MIN_IMPULSE")
     turned_on = jtlst(state.t6, abstj, P_INDEX)
     state.paxis_run = False               # RCSFLAGS bit 12 := 0: skip the P law next pass
     state.aorbsyst = not state.aorbsyst   # ALTSYST
-    return ["P_SHORT_FIRING"], (), turned_on
+    return segments, (), turned_on
 
 
 def selctsub(state: DapState, rotindex: int, numbert: int):
