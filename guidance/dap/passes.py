@@ -237,15 +237,17 @@ def _result(state, kind, front, segments, gts, rephase, turnon=None, novac=(), a
                       rephase, tuple(novac), tuple(alarms), bailout)
 
 
-def _errors(state: DapState, cdu) -> None:
-    """CALCPERR and QERRCALC on the given CDUs: PERROR, QERROR, RERROR (rad) with the lag angles."""
+def _errors(state: DapState, cdu, p: bool = True, qr: bool = True) -> None:
+    """CALCPERR (p) and QERRCALC (qr) on the given CDUs: PERROR, QERROR, RERROR (rad) with the lag angles."""
     m11, m21, m22, m31, m32 = state.m_matrix
-    dx = cdu_to_rad(cdu_difference(cdu[0], state.cdud[0]))
     dy = cdu_to_rad(cdu_difference(cdu[1], state.cdud[1]))
-    dz = cdu_to_rad(cdu_difference(cdu[2], state.cdud[2]))
-    state.errors = [m11 * dy + dx + state.lag[0],
-                    m21 * dy + m22 * dz + state.lag[1],
-                    m31 * dy + m32 * dz + state.lag[2]]
+    if p:
+        dx = cdu_to_rad(cdu_difference(cdu[0], state.cdud[0]))
+        state.errors[0] = m11 * dy + dx + state.lag[0]
+    if qr:
+        dz = cdu_to_rad(cdu_difference(cdu[2], state.cdud[2]))
+        state.errors[1] = m21 * dy + m22 * dz + state.lag[1]
+        state.errors[2] = m31 * dy + m32 * dz + state.lag[2]
 
 
 def _shutdown(state: DapState) -> None:
@@ -360,7 +362,7 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
         if inputs.mode != "AUTO" or not state.xovinhib:
             segments.append("DETENTCK")               # P66 (XOVINHIB clear) or attitude hold: stick in detent
         # PURGENCY
-        _errors(state, cdu_late)
+        _errors(state, cdu_late, qr=False)
         state.edot[0] = state.omega[0] - state.omegad[0]
         segments.append("PURGENCY")
         law = tjetlaw(state.errors[0], state.edot[0], state.block.p, state.block.flat, state.block.zone3lim,
@@ -383,7 +385,7 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
     # --- QRAXIS
     state.edot[2] = _limit(state.omega[2] - state.omegad[2])
     state.edot[1] = _limit(state.omega[1] - state.omegad[1])
-    _errors(state, cdu_late)                          # QERRCALC (CALLQERR: AUTO, or not in rate command)
+    _errors(state, cdu_late, p=False)                 # QERRCALC (CALLQERR: AUTO, or not in rate command)
     segments.append("QRAXIS")
     gts = False
     if state.cotroler > 0:
@@ -422,8 +424,14 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
 
 
 def _limit(x: float) -> float:
+    """A rate word's POSMAX/NEGMAX limit at pi/4 rad/s (OVERSUB, ROT-TOUV overflow)."""
     lim = C.RATE_LIMIT_RADPS
     return lim if x > lim else (-lim if x < -lim else x)
+
+
+def _limit_pi(x: float) -> float:
+    """ROT-TOUV's overflow limit for an angle at pi."""
+    return pi if x > pi else (-pi if x < -pi else x)
 
 
 def _rcs_uv(state: DapState, inputs: PassInputs):
@@ -443,7 +451,7 @@ def _rcs_uv(state: DapState, inputs: PassInputs):
         state.cotroler = -1
         segs.append("CHEKSTIK")
     qe, re = state.errors[1], state.errors[2]
-    state.uv_errors = [-cq * qe + cr * re, cq * qe + cr * re]                  # UERROR, VERROR (STILLRCS)
+    state.uv_errors = [_limit_pi(-cq * qe + cr * re), _limit_pi(cq * qe + cr * re)]   # UERROR, VERROR (STILLRCS)
     for axis, name in ((2, "V"), (1, "U")):           # TJLAW: V first (AXISCTR 1), then U
         k = axis - 1
         if state.skip[k] == 0:

@@ -35,18 +35,24 @@ class TjetResult(NamedTuple):
     negedot: bool       # EDOT <= 0 (the NEGEDOT path, + cost)
 
 
+def _word(x: float, lsb: float) -> int:
+    """x as a listing word (truncated toward zero; a value within 1e-9 LSB of a word is that word)."""
+    return trunc(round(x / lsb, 9))
+
+
 def quantise_e(e: float) -> float:
     """E as its word at pi (truncated toward zero)."""
-    return trunc(e / _E_LSB) * _E_LSB
+    return _word(e, _E_LSB) * _E_LSB
 
 
 def quantise_edot(edot: float) -> float:
-    return trunc(edot / _EDOT_LSB) * _EDOT_LSB
+    """EDOT as its word at pi/4 rad/s (truncated toward zero)."""
+    return _word(edot, _EDOT_LSB) * _EDOT_LSB
 
 
 def seconds_to_word4(t: float) -> int:
     """A jet time (s) as the TJETLAW word at 4 s (truncated)."""
-    return trunc(t / C.TJET_SCALE_S * 16384.0)
+    return _word(t, C.TJET_SCALE_S / 16384.0)
 
 
 def word4_to_counts(word: int) -> int:
