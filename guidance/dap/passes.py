@@ -60,7 +60,8 @@ class PassInputs:
       keeps its current increments (they persist until the next FINDCDUW or STOPRATE).
     mode: channel 31 bits 13-14, "AUTO", "ATT_HOLD" or "OFF".
     pgncs_control: channel 30 bit 10 (PGNCS has control).  imu_usable: IMODES33 bit 6 clear.
-    loscalar: LOSCALAR, whose bit 1 picks the one jet of a U/V minimum impulse.
+    loscalar: LOSCALAR (channel 4, the scaler counting at 3,200 Hz) as read by DOSKIP: its bit 1 picks the
+      one jet of a U/V minimum impulse (0: the -X member, 1: the +X member).
     time6: TIME6 as it reads at this pass (counts to the pending T6RUPT); None when none is pending.
     jask_in_progress: the previous pass's jask has not reached ENDJASK (DAPZRUPT > 0): BAILOUT 32000.
     """
@@ -81,17 +82,21 @@ class JetProgram:
     """The RCS jets after a pass.
 
     channel5, channel6: the words the pass left written (the plant's jets from now on).
-    time6: TIME6 counts (0.625 ms) from the JTLST TURNON to the first T6RUPT, None if no T6RUPT is pending.
-    events: ((counts from TURNON, channel5, channel6), ...): what each pending T6RUPT will write, in order
-      (run t6rupt at each for the real words and costs).
-    turnon_segment: index in PassResult.segments of the segment whose JTLST (re)loaded TIME6, or None
-      (TIME6 left as it was).
+    time6: the value in TIME6 (counts of 0.625 ms) after the pass, None if no T6RUPT is pending (POSMAX).
+      The hardware decrements it at 1600 Hz and raises T6RUPT when it steps from +0 to -0.
+    events: ((counts from the TURNON, channel5, channel6), ...): what each pending T6RUPT will write, in
+      order (run t6rupt at each for the real words, the re-armed TIME6 and the costs).
+    turnon_segment: index in PassResult.segments of the segment whose JTLST (re)loaded TIME6 and enabled
+      it, or None (TIME6 left as it was).
+    writes: ((segment index, channel5, channel6), ...): each channel 5/6 write of the pass, in order, with
+      the index in PassResult.segments of the segment that made it (the jets change at that point).
     """
     channel5: int
     channel6: int
     time6: int | None
     events: tuple
     turnon_segment: int | None
+    writes: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -216,7 +221,7 @@ def restart(state: DapState) -> DapState:
 # ----------------------------------------------------------------------------------------------------------
 # the pass
 
-def _jet_program(state: DapState, turnon_segment: int | None) -> JetProgram:
+def _jet_program(state: DapState, turnon_segment: int | None, writes=()) -> JetProgram:
     events = []
     shadow = DapState(channel5=state.channel5, channel6=state.channel6, nextp=state.nextp, nextu=state.nextu,
                       nextv=state.nextv)
@@ -224,7 +229,7 @@ def _jet_program(state: DapState, turnon_segment: int | None) -> JetProgram:
         write_axis(shadow, index)
         events.append((counts, shadow.channel5, shadow.channel6))
     time6 = None if state.t6.time6 == POSMAX else state.t6.time6
-    return JetProgram(state.channel5, state.channel6, time6, tuple(events), turnon_segment)
+    return JetProgram(state.channel5, state.channel6, time6, tuple(events), turnon_segment, tuple(writes))
 
 
 def _gimbal(state: DapState) -> GimbalCommand:
@@ -232,9 +237,10 @@ def _gimbal(state: DapState) -> GimbalCommand:
     return GimbalCommand(drive_of_channel12(state.channel12), timer, state.channel12 & GIMBAL_BITS)
 
 
-def _result(state, kind, front, segments, gts, rephase, turnon=None, novac=(), alarms=(), bailout=None):
-    return PassResult(kind, tuple(front), tuple(segments), _jet_program(state, turnon), _gimbal(state), gts,
-                      rephase, tuple(novac), tuple(alarms), bailout)
+def _result(state, kind, front, segments, gts, rephase, turnon=None, novac=(), alarms=(), bailout=None,
+            writes=()):
+    return PassResult(kind, tuple(front), tuple(segments), _jet_program(state, turnon, writes), _gimbal(state),
+                      gts, rephase, tuple(novac), tuple(alarms), bailout)
 
 
 def _errors(state: DapState, cdu, p: bool = True, qr: bool = True) -> None:
@@ -344,6 +350,7 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
     state.jask_in_progress = True
     segments: list = []
     alarms: list = []
+    writes: list = []
     turnon = None
 
     # --- estimator
@@ -381,7 +388,8 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
             segments.extend(segs)
             alarms.extend(al)
             if on:
-                turnon = len(segments) - 1
+                turnon = len(segments) - len(segs)
+        writes.append((len(segments) - 1, state.channel5, state.channel6))
     # --- QRAXIS
     state.edot[2] = _limit(state.omega[2] - state.omegad[2])
     state.edot[1] = _limit(state.omega[1] - state.omegad[1])
@@ -413,14 +421,15 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
     if gts:
         segments.extend(gts_law(state))
     if rcs:
-        segs, al, on = _rcs_uv(state, inputs)
+        segs, al, on, uv_writes = _rcs_uv(state, inputs)
         if on is not None:
             turnon = len(segments) + on
+        writes.extend((len(segments) + i, c5, c6) for i, c5, c6 in uv_writes)
         segments.extend(segs)
         alarms.extend(al)
     segments.append("CLOSEOUT")
     state.jask_in_progress = False                    # ENDJASK: DAPZRUPT := NEGMAX
-    return _result(state, "PAXIS", front, segments, gts, False, turnon=turnon, alarms=alarms)
+    return _result(state, "PAXIS", front, segments, gts, False, turnon=turnon, alarms=alarms, writes=writes)
 
 
 def _limit(x: float) -> float:
@@ -435,11 +444,13 @@ def _limit_pi(x: float) -> float:
 
 
 def _rcs_uv(state: DapState, inputs: PassInputs):
-    """RCS: the Q,R law in U,V.  Returns (segments, alarms, index of the segment that turned TIME6 on)."""
+    """RCS: the Q,R law in U,V.  Returns (segments, alarms, index of the segment that turned TIME6 on,
+    ((segment index, channel5, channel6), ...) of its channel writes)."""
     b = state.block
     state.cotroler = 0
     segs = ["RCS_QR"]
     alarms = []
+    writes = []
     turnon = None
     cq, cr = b.coeffq, b.coeffr
     eq, er = state.edot[1], state.edot[2]
@@ -472,13 +483,15 @@ def _rcs_uv(state: DapState, inputs: PassInputs):
             write_axis(state, V_INDEX)
             state.skip = [4, 4]
             segs.append("XTRANS")
+            writes.append((len(segs) - 1, state.channel5, state.channel6))
             break
         s2, al, on = dorotat(state, axis, law.numbert, inputs.loscalar)
+        if on:
+            turnon = len(segs)
         segs.extend(s2)
         alarms.extend(al)
-        if on:
-            turnon = len(segs) - 1
-    return segs, alarms, turnon
+        writes.append((len(segs) - len(s2), state.channel5, state.channel6))
+    return segs, alarms, turnon, writes
 
 
 def t6rupt(state: DapState) -> T6Result:

@@ -104,3 +104,9 @@ def test_pass_reports_the_t6_program_for_the_plant():
     assert [e[0] for e in r.jets.events] == sorted(e[0] for e in r.jets.events)
     assert r.jets.events[-1][1:] == (0, 0)          # after the last T6RUPT all jets are off
     assert all(22 <= e[0] <= 240 for e in r.jets.events)
+    # the writes: P (jets off), then V, then U, each at its own segment, the last one the final words
+    idx = [w[0] for w in r.jets.writes]
+    assert [r.segments[i] for i in idx] == ["P_JETSOFF", "UV_SHORT_FIRING", "UV_SHORT_FIRING"]
+    assert r.jets.writes[-1][1:] == (r.jets.channel5, r.jets.channel6)
+    assert jets_of(r.jets.writes[1][1], 0) == (1, 10)          # +V first (V before U), then +U added
+    assert jets_of(r.jets.channel5, 0) == (1, 5, 10, 14)       # +R error correction: +U and +V
