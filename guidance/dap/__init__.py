@@ -13,6 +13,10 @@ DAP activity computes and which costed path it took (segment names, each a key o
   load_findcduw(state, cmd), stoprate(state), zatteror(state, cdu)       FINDCDUW / STOPRATE / ZATTEROR
   set_deadband(state, phase), pflitedb(state, cdu), p42ign(state), allcoast(state)   deadband and burn state
 
+Flags the programs own are DapState attributes: xovinhib (DAPBOOLS XOVINHIB: SERVICER sets it below
+30,000 ft, VRTSTART clears it for P66; clear it and the P law adds DETENTCK), useqrjts (set by SERVICER
+before each 1/ACCS: pass it to one_over_accs), driftbit (p42ign / allcoast), db (set_deadband, pflitedb).
+
 Sources: virtualagc/virtualagc LM131R1/ (P-AXIS_RCS_AUTOPILOT, Q,R-AXES_RCS_AUTOPILOT, TJET_LAW,
 KALMAN_FILTER, TRIM_GIMBAL_CONTROL_SYSTEM, AOSTASK_AND_AOSJOB, T6-RUPT_PROGRAMS, DAPIDLER_PROGRAM), with
 shared/spec/dap.md; constants in guidance/dap/data/dap.toml.

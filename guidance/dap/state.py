@@ -138,7 +138,8 @@ class DapState:
     # --- flags (DAPBOOLS etc.); fresh start BOOLSTRT 21322 sets USEQRJTS and DRIFTBIT
     useqrjts: bool = True
     driftbit: bool = True
-    xovinhib: bool = True                                        # XOVINHIB: P63 below 30 kft and P64; clear in P66
+    xovinhib: bool = False                                       # DAPBOOLS XOVINHIB (BOOLSTRT: clear); SERVICER
+                                                                 # sets it below 30,000 ft, VRTSTART (P66) clears it
     accsokay: bool = False                                       # DAPBOOLS ACCSOKAY (set at the end of 1/ACCS)
     dsplyalt: bool = False                                       # RCSFLAGS bit 4 (NEEDLER on alternate passes)
     db: float = C.MAXDB_RAD                                      # DB (fresh start MAXDB 5 deg)
