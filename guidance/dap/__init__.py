@@ -11,6 +11,7 @@ DAP activity computes and which costed path it took (segment names, each a key o
   t6rupt(state) -> T6Result                 one T6RUPT (jet turn-off from the JTLST list)
   one_over_accs(state, mass_kg, thrust_n, useqrjts=None) -> AccsResult   the 2-s 1/ACCS (SERVICER job work)
   load_findcduw(state, cmd), stoprate(state), zatteror(state, cdu)       FINDCDUW / STOPRATE / ZATTEROR
+  desired_angles(state)                     CDUXD/YD/ZD in rad
   set_deadband(state, phase), pflitedb(state, cdu), p42ign(state), allcoast(state)   deadband and burn state
 
 Flags the programs own are DapState attributes: xovinhib (DAPBOOLS XOVINHIB: SERVICER sets it below
@@ -23,12 +24,12 @@ shared/spec/dap.md; constants in guidance/dap/data/dap.toml.
 """
 from .accs import AccsResult, one_over_accs
 from .passes import (DEADBANDS, GimbalCommand, JetProgram, PassInputs, PassResult, T6Result, allcoast,
-                     dap_pass, load_findcduw, p42ign, pflitedb, restart, set_deadband, startdap, stoprate,
-                     t6rupt, zatteror)
+                     dap_pass, desired_angles, load_findcduw, p42ign, pflitedb, restart, set_deadband, startdap,
+                     stoprate, t6rupt, zatteror)
 from .segments import FRONT_SEGMENTS, JASK_SEGMENTS, OTHER_SEGMENTS, SEGMENTS
 from .state import DapState, fresh_start
 
 __all__ = ["DapState", "fresh_start", "startdap", "restart", "dap_pass", "PassInputs", "PassResult",
            "JetProgram", "GimbalCommand", "t6rupt", "T6Result", "one_over_accs", "AccsResult",
-           "load_findcduw", "stoprate", "zatteror", "set_deadband", "pflitedb", "p42ign", "allcoast",
+           "load_findcduw", "desired_angles", "stoprate", "zatteror", "set_deadband", "pflitedb", "p42ign", "allcoast",
            "DEADBANDS", "SEGMENTS", "FRONT_SEGMENTS", "JASK_SEGMENTS", "OTHER_SEGMENTS"]

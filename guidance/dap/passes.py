@@ -32,7 +32,8 @@ from .t6 import P_INDEX, U_INDEX, V_INDEX, pending_events, t6job
 from .tjetlaw import tjetlaw
 
 __all__ = ["PassInputs", "PassResult", "JetProgram", "GimbalCommand", "T6Result", "dap_pass", "t6rupt",
-           "startdap", "fresh_start", "restart", "load_findcduw", "stoprate", "zatteror", "set_deadband",
+           "startdap", "fresh_start", "restart", "load_findcduw", "desired_angles", "stoprate", "zatteror",
+           "set_deadband",
            "pflitedb", "allcoast", "p42ign", "one_over_accs", "DEADBANDS", "MS100_COUNTS"]
 
 MS100_COUNTS = 10
@@ -156,6 +157,11 @@ def load_findcduw(state: DapState, command) -> None:
     state.delcdu = [-int(round(d / _CDU_LSB)) for d in command.delcdu]
     state.omegad = [float(w) for w in command.omegad]
     state.lag = [float(x) for x in command.lag]
+
+
+def desired_angles(state: DapState) -> tuple:
+    """CDUXD, CDUYD, CDUZD as angles (rad, -pi..pi): the DAP's desired gimbal angles now."""
+    return tuple(cdu_to_rad(cdu_difference(c, 0)) for c in state.cdud)
 
 
 def stoprate(state: DapState) -> None:

@@ -150,7 +150,7 @@ class DapState:
     idler_job_requested: bool = False                            # RCSFLAGS bit 13
     downtork: list = field(default_factory=lambda: [0.0] * 6)    # DOWNTORK (+/- per axis, jet-s)
     # --- display and U,V working words
-    needle_init: int = 0                                         # RCSFLAGS bits 3,2: 4 first NEEDLER pass, 2 second, 0 run
+    needle_init: int = 0                                         # RCSFLAGS bits 3,2: 4 first, 2 second pass, 0 run
     ak: list = field(default_factory=lambda: [0.0, 0.0, 0.0])    # AK, AK1, AK2 (needle inputs, rad)
     uv_errors: list = field(default_factory=lambda: [0.0, 0.0])  # UERROR, VERROR (rad)
     uv_rates: list = field(default_factory=lambda: [0.0, 0.0])   # OMEGAU, OMEGAV (rate errors, rad/s)
