@@ -63,7 +63,8 @@ class PassInputs:
     pgncs_control: channel 30 bit 10 (PGNCS has control).  imu_usable: IMODES33 bit 6 clear.
     loscalar: LOSCALAR (channel 4, the scaler counting at 3,200 Hz) as read by DOSKIP: its bit 1 picks the
       one jet of a U/V minimum impulse (0: the -X member, 1: the +X member).
-    time6: TIME6 as it reads at this pass (counts to the pending T6RUPT); None when none is pending.
+    time6: the TIME6 register as it reads at this pass (the pending T6RUPT is time6 + 1 counts away);
+      None when none is pending (or to keep the value the last pass left).
     jask_in_progress: the previous pass's jask has not reached ENDJASK (DAPZRUPT > 0): BAILOUT 32000.
     """
     cdu: tuple
@@ -84,7 +85,8 @@ class JetProgram:
 
     channel5, channel6: the words the pass left written (the plant's jets from now on).
     time6: the value in TIME6 (counts of 0.625 ms) after the pass, None if no T6RUPT is pending (POSMAX).
-      The hardware decrements it at 1600 Hz and raises T6RUPT when it steps from +0 to -0.
+      The hardware decrements it at 1600 Hz: n DINCs take n to -0, the next one raises T6RUPT, so the
+      T6RUPT comes n + 1 counts after TIME6 = n is loaded (T6-RUPT_PROGRAMS p.1395 conventions).
     events: ((counts from the TURNON, channel5, channel6), ...): what each pending T6RUPT will write, in
       order (run t6rupt at each for the real words, the re-armed TIME6 and the costs).
     turnon_segment: index in PassResult.segments of the segment whose JTLST (re)loaded TIME6 and enabled
