@@ -25,9 +25,9 @@ from .state import DapState
 __all__ = ["gts_law", "acdt_c12", "timegmbl", "pretimck", "switching_function", "drive_of_channel12",
            "Q_BITS", "R_BITS", "GIMBAL_BITS", "NEGMAX_TIMER"]
 
-Q_BITS = (0o400, 0o1000)      # channel 12 bit 9 (-pitch bell), bit 10 (+pitch bell)
-R_BITS = (0o2000, 0o4000)     # bit 11 (-roll), bit 12 (+roll)
-GIMBAL_BITS = 0o7400          # BGIM: bits 9-12
+Q_BITS = C.Q_GIMBAL_BITS      # channel 12 bit 9 (-pitch bell), bit 10 (+pitch bell)
+R_BITS = C.R_GIMBAL_BITS      # bit 11 (-roll), bit 12 (+roll)
+GIMBAL_BITS = C.GIMBAL_BITS   # BGIM: bits 9-12
 NEGMAX_TIMER = -1             # QGIMTIMR/RGIMTIMR = NEGMAX: inactive
 _AXIS_BITS = (Q_BITS, R_BITS)
 _AOS_LIMIT = pi / 4.0         # GOQTRIMG: AOS rescaled to pi/4, limited to POSMAX

@@ -3,28 +3,22 @@
 Sources (LM131R1): Q,R-AXES_RCS_AUTOPILOT ALLJETS and TYPEPOLY (p.1450), P-AXIS_RCS_AUTOPILOT JETSALL and
 TYPEP (p.1432), T6-RUPT_PROGRAMS WRITEU/WRITEV mask 00314 (p.1397).  Jet numbers are the ones of the
 listing comments and of spec 8.1/14.1, so the rigid-body plant (guidance/plant) uses the same numbers.
-Bit n of a channel word is ``1 << (n - 1)``.
+Bit n of a channel word is ``1 << (n - 1)``.  The tables are read from data/dap.toml [jet_tables].
 """
 from __future__ import annotations
+
+from .constants import C
 
 __all__ = ["CHANNEL5_JETS", "CHANNEL6_JETS", "ALLJETS", "TYPEPOLY", "JETSALL", "TYPEP", "U_BITS", "V_BITS",
            "jets_of", "channel_words_of", "JET_AXIS", "ROTATION"]
 
-# channel 5 bit 1..8 -> jet number (the Q,R/U,V jets, X-firing)
-CHANNEL5_JETS = (1, 2, 5, 6, 9, 10, 13, 14)
-# channel 6 bit 1..8 -> jet number (the P jets, Y/Z-firing)
-CHANNEL6_JETS = (7, 3, 15, 11, 12, 8, 4, 16)
-
-# ALLJETS indexed by ROTINDEX 0..3 = -U, -V, +U, +V (channel 5 words)
-ALLJETS = (0o110, 0o022, 0o204, 0o041)
-# TYPEPOLY indexed by NUMBERT 0..4 = -X, +X, A, B, ALL
-TYPEPOLY = (0o125, 0o252, 0o146, 0o231, 0o377)
-# JETSALL indexed by ROTINDEX 0 = -P, 1 = +P (channel 6 words)
-JETSALL = (0o252, 0o125)
-# TYPEP indexed by NUMBERT 0..6 (4: jets 3,4,11,12 couples; 5: 7,8,15,16; 6: all)
-TYPEP = (0o146, 0o226, 0o231, 0o151, 0o132, 0o245, 0o377)
-# channel 5 bits owned by the U axis (WRITEU keeps the others) and by V
-U_BITS = 0o314
+CHANNEL5_JETS = C.CHANNEL5_JETS     # channel 5 bit 1..8 -> jet number (the Q,R/U,V jets, X-firing)
+CHANNEL6_JETS = C.CHANNEL6_JETS     # channel 6 bit 1..8 -> jet number (the P jets, Y/Z-firing)
+ALLJETS = C.ALLJETS                 # by ROTINDEX 0..3 = -U, -V, +U, +V (channel 5 words)
+TYPEPOLY = C.TYPEPOLY               # by NUMBERT 0..4 = -X, +X, A, B, ALL
+JETSALL = C.JETSALL                 # by ROTINDEX 0 = -P, 1 = +P (channel 6 words)
+TYPEP = C.TYPEP                     # by NUMBERT 0..6 (4: jets 3,4,11,12 couples; 5: 7,8,15,16; 6: all)
+U_BITS = C.U_BITS                   # channel 5 bits owned by the U axis (WRITEU keeps the others)
 V_BITS = 0o377 & ~U_BITS
 
 # Which rotation each jet drives, by the policy tables: "+U" = jets 5, 14 etc.

@@ -16,6 +16,7 @@ Limits, as coded (TIME6 counts of 0.625 ms):
 """
 from __future__ import annotations
 
+from .constants import C
 from .jets import ALLJETS, JETSALL, TYPEP, TYPEPOLY, U_BITS, V_BITS
 from .state import DapState
 from .t6 import P_INDEX, U_INDEX, V_INDEX, jtlst
@@ -24,12 +25,12 @@ __all__ = ["write_p", "write_u", "write_v", "write_axis", "pjetslec", "jetsoff",
            "dorotat", "selctsub", "selectp", "P_LONG_COUNTS", "UV_SHORT_MAX_COUNTS", "MIN_COUNTS",
            "P4JET_MIN_COUNTS", "ALARM_NO_P_POLICY", "ALARM_NO_UV_POLICY"]
 
-P_LONG_COUNTS = 240          # P-AXIS +150MST6 DEC 240: ABSTJ >= 240 is a long P firing
-UV_SHORT_MAX_COUNTS = 240    # Q,R -150MS DEC -240: ABSTJ <= 240 is a short U/V firing (DOSKIP)
-MIN_COUNTS = 22              # +TJMINT6 DEC 22 (14MS) / MINTIMES -22, 22
-P4JET_MIN_COUNTS = 258       # P-AXIS -160MST6 DEC -256 after CCS: 4 jets when |TJP| - 1 - 256 > 0
-ALARM_NO_P_POLICY = 0o2003   # SELECTP: every P policy has a failed jet
-ALARM_NO_UV_POLICY = 0o2004  # SELCTSUB: no unfailed jet in the U/V rotation pair
+P_LONG_COUNTS = C.SHORT_LIMIT_COUNTS         # P-AXIS +150MST6: ABSTJ >= 240 is a long P firing
+UV_SHORT_MAX_COUNTS = C.SHORT_LIMIT_COUNTS   # Q,R -150MS: ABSTJ <= 240 is a short U/V firing (DOSKIP)
+MIN_COUNTS = C.MIN_COUNTS                    # +TJMINT6 (14MS) / MINTIMES: 22 counts
+P4JET_MIN_COUNTS = C.P4JET_ABS_COUNTS        # 4 P jets when |TJP| >= 258
+ALARM_NO_P_POLICY = C.ALARM_NO_P_POLICY      # 02003: SELECTP, every P policy has a failed jet
+ALARM_NO_UV_POLICY = C.ALARM_NO_UV_POLICY    # 02004: SELCTSUB, no unfailed jet in the U/V rotation pair
 
 
 def write_p(state: DapState, word: int) -> None:

@@ -9,11 +9,12 @@ The list has exactly three slots; the 150-ms limit and the skip logic keep a fou
 """
 from __future__ import annotations
 
+from .constants import C
 from .state import POSMAX, T6List
 
 __all__ = ["jtlst", "t6job", "EMPTY_SLOT", "P_INDEX", "U_INDEX", "V_INDEX", "pending_events"]
 
-EMPTY_SLOT = 512
+EMPTY_SLOT = C.EMPTY_SLOT_COUNTS
 """T6JOB: a slot is empty when T6NEXT + PRIO37 (oct 37000 = 15872) overflows, i.e. T6NEXT >= 512 counts."""
 P_INDEX, U_INDEX, V_INDEX = 0, 4, 13
 
@@ -48,11 +49,11 @@ def t6job(t6: T6List) -> int:
     t6.index = [t6.index[1], t6.index[2], 0]
     t6.t6furtha = POSMAX
     t6.t6next = old_furtha
-    if old_next >= 512:
+    if old_next >= EMPTY_SLOT:
         t6.time6 = POSMAX
     else:
         t6.time6 = old_next
-        if t6.t6next >= 512:
+        if t6.t6next >= EMPTY_SLOT:
             t6.t6next = POSMAX
     return due
 
@@ -64,10 +65,10 @@ def pending_events(t6: T6List) -> list:
         return out
     t = t6.time6
     out.append((t, t6.index[0]))
-    if t6.t6next < 512:
+    if t6.t6next < EMPTY_SLOT:
         t += t6.t6next
         out.append((t, t6.index[1]))
-        if t6.t6furtha < 512:
+        if t6.t6furtha < EMPTY_SLOT:
             t += t6.t6furtha
             out.append((t, t6.index[2]))
     return out

@@ -110,3 +110,23 @@ def test_pass_reports_the_t6_program_for_the_plant():
     assert r.jets.writes[-1][1:] == (r.jets.channel5, r.jets.channel6)
     assert jets_of(r.jets.writes[1][1], 0) == (1, 10)          # +V first (V before U), then +U added
     assert jets_of(r.jets.channel5, 0) == (1, 5, 10, 14)       # +R error correction: +U and +V
+
+
+def test_dap_jet_numbering_matches_the_plant():
+    """dap.toml's channel-bit -> jet tables and the plant's jet table (guidance/plant) agree jet by jet, and
+    the rotation pairs push the way RATELOOP assumes (+U: +Q +R, +V: -Q +R, +P: +P)."""
+    from guidance.dap.jets import ALLJETS, CHANNEL5_JETS, CHANNEL6_JETS, JETSALL, channel_words_of
+    from guidance.plant.jets import jet_table, net_force_torque
+    table = jet_table()
+    for jet in table.values():
+        bits = CHANNEL5_JETS if jet.channel == 5 else CHANNEL6_JETS
+        assert bits[jet.bit - 1] == jet.number
+    signs = {}
+    for name, ch5, ch6 in (("-U", ALLJETS[0], 0), ("-V", ALLJETS[1], 0), ("+U", ALLJETS[2], 0),
+                           ("+V", ALLJETS[3], 0), ("-P", 0, JETSALL[0] & 0o132), ("+P", 0, JETSALL[1] & 0o132)):
+        on = jets_of(ch5, ch6)
+        assert channel_words_of(on) == (ch5, ch6)
+        _, torque = net_force_torque(frozenset(on), table)
+        signs[name] = tuple((t > 1e-6) - (t < -1e-6) for t in torque)
+    assert signs == {"+U": (0, 1, 1), "-U": (0, -1, -1), "+V": (0, -1, 1), "-V": (0, 1, -1),
+                     "+P": (1, 0, 0), "-P": (-1, 0, 0)}
