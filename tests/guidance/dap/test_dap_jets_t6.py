@@ -130,3 +130,20 @@ def test_dap_jet_numbering_matches_the_plant():
         signs[name] = tuple((t > 1e-6) - (t < -1e-6) for t in torque)
     assert signs == {"+U": (0, 1, 1), "-U": (0, -1, -1), "+V": (0, -1, 1), "-V": (0, 1, -1),
                      "+P": (1, 0, 0), "-P": (-1, 0, 0)}
+
+
+def test_skip_logic_and_a_pending_t6rupt_at_the_next_pass():
+    """A short firing skips its axis on the next pass (SKIPPAXS / SKIPU,V = 0); a T6RUPT still pending at
+    that pass keeps its place in the list (TIME6 as it reads then), so JTLST puts new events around it."""
+    s = fresh_start()
+    s.driftbit = False
+    set_deadband(s, "P64")
+    one_over_accs(s, 7400.0, 11000.0, useqrjts=True)
+    dap_pass(s, PassInputs(cdu=(0, 0, 0)))
+    s.cdud = [30, 0, 60]                            # P and R errors: P, U and V short firings
+    r1 = dap_pass(s, PassInputs(cdu=(0, 0, 0)))
+    assert r1.segments.count("UV_SHORT_FIRING") == 2 and "P_SHORT_FIRING" in r1.segments
+    assert not s.paxis_run and s.skip == [0, 0]
+    r2 = dap_pass(s, PassInputs(cdu=(0, 0, 0), time6=5))   # the first turn-off 6 counts away
+    assert "SKIPPAXS" in r2.segments and r2.segments.count("UV_SKIPPED") == 2
+    assert s.paxis_run and s.skip == [4, 4] and s.t6.time6 == 5
