@@ -114,11 +114,26 @@ def report(violations, stream=None, what="trace") -> int:
 # --- command-line glue ---------------------------------------------------------------------------
 
 def check_main(args) -> int:
-    """`tloss check TRACE`: 0 clean, 1 violations listed on stdout, InputError (exit 2) on bad input."""
-    header, violations = check_file(args.trace)
-    status = report(violations, sys.stdout, what=f"trace {args.trace}")
+    """`tloss check TRACE`: 0 clean, 1 violations listed on stdout, InputError (exit 2) on bad input.
+    TRACE `-` reads the trace from stdin."""
+    name = "stdin" if args.trace == "-" else args.trace
+    if args.trace == "-":
+        import os
+        import tempfile
+
+        with tempfile.TemporaryDirectory(prefix="tloss-check-") as d:
+            path = os.path.join(d, "stdin.jsonl")
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(sys.stdin.read())
+            try:
+                header, violations = check_file(path)
+            except InputError as e:
+                raise InputError(str(e).replace(path, "stdin")) from None
+    else:
+        header, violations = check_file(args.trace)
+    status = report(violations, sys.stdout, what=f"trace {name}")
     if status == EXIT_OK and not args.quiet:
-        sys.stdout.write(f"{args.trace}: all invariants hold\n")
+        sys.stdout.write(f"{name}: all invariants hold\n")
         sys.stdout.flush()
     return status
 
@@ -136,9 +151,10 @@ def add_check_parser(subparsers):
                     "written by `tloss run --trace FILE`.  The revision-specific options come from the\n"
                     "trace header.",
         epilog="examples:\n  tloss run --tloss 30 --trace t.jsonl && tloss check t.jsonl\n"
+               "  tloss run --tloss 30 --trace - 2>/dev/null | tloss check -\n"
                "  tloss run --check --tloss 40          (check while running)\n\n"
                "Exit status: 0 all invariants hold, 1 violations (listed on stdout), 2 bad input.")
-    c.add_argument("trace", metavar="TRACE", help="a trace file (tloss run --trace FILE, JSON lines)")
+    c.add_argument("trace", metavar="TRACE", help="a trace file (tloss run --trace FILE, JSON lines); - reads stdin")
     c.add_argument("-q", "--quiet", action="store_true", help="print nothing when every invariant holds")
     c.set_defaults(func=check_main)
     return c

@@ -86,17 +86,59 @@ def _pos_int(s: str) -> int:
     return v
 
 
+MAX_SECONDS = 86400.0          # --from/--to beyond a day: no scenario runs that long (duration_s <= 3600)
+
+
 def _seconds(s: str) -> float:
     v = _percent(s)
     if v < 0:
         raise argparse.ArgumentTypeError(f"{s!r} must not be negative")
+    if v > MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"{s!r} is beyond any run (at most {MAX_SECONDS:g} s)")
     return v
+
+
+def _set_value(text: str):
+    from .scenario import parse_set
+
+    try:
+        return parse_set(text)
+    except InputError as e:
+        raise argparse.ArgumentTypeError(str(e).removeprefix("--set ")) from None
+
+
+def add_set_option(parser) -> None:
+    """Add ``--set KEY=VALUE`` (repeatable) to a sub-command that runs a scenario; `_build_config`
+    passes the pairs on (``args.sets``).  Used by run, sweep, timeline and budget."""
+    parser.add_argument("--set", metavar="KEY=VALUE", dest="sets", action="append", type=_set_value,
+                        help="override any scenario key, as in the scenario file (repeatable): "
+                             "initial.h_m=30, scenario.duration_s=60, options.lrbypass=true, "
+                             "tloss.profile=[[0,0],[60,40]], padload.TAUHZ=5 (see `tloss scenarios --show NAME`)")
+
+
+def _sets(args):
+    """The --set pairs as a list of [KEY, value] (None without any)."""
+    sets = getattr(args, "sets", None)
+    return [[k, v] for k, v in sets] if sets else None
 
 
 def _build_config(args, tloss=None, seed=None):
     r = _runner()
+    kw = {"sets": _sets(args)} if _sets(args) else {}
     return r.build_config(scenario=args.scenario, program=args.program,
-                          tloss=tloss, seed=seed, job_cost_scale=getattr(args, "job_cost_scale", None))
+                          tloss=tloss, seed=seed, job_cost_scale=getattr(args, "job_cost_scale", None), **kw)
+
+
+def _scenario_tloss(scenario, sets=None):
+    """The scenario's own TLOSS model (after --set) when it is not a constant, else None."""
+    try:
+        from .scenario import apply_sets, resolve
+
+        _, raw = resolve(scenario)
+        own = apply_sets(raw, sets).get("tloss")
+    except Exception:
+        return None
+    return own if isinstance(own, dict) and own and "percent" not in own else None
 
 
 def _dump(obj) -> str:
@@ -127,31 +169,116 @@ def _check_dir(path: str) -> None:
 
 # --- tloss run -----------------------------------------------------------------------------------
 
-def human_summary(s: dict) -> str:
-    from .results import touchdown_outcome
+ALARM_WORDS = {
+    "01466": "a P66 pass omitted (2LATE466 lateness test failed) with CNTTHROT <= 0, i.e. fewer than TOOFEW "
+             "throttlings since the last omission",
+    "31201": "1201 in its BAILOUT form: no VAC area free (FINDVAC); a software restart",
+    "31202": "1202 in its BAILOUT form: no core set free (NOVAC/FINDVAC); a software restart",
+    "31203": "BAILOUT 31203: the waitlist is full (no room for another task); a software restart",
+    "32000": "BAILOUT 32000: T5RUPT found the previous DAP pass still running (DAP overrun); a software "
+             "restart",
+    "21204": "POODOO 21204: a waitlist call with a delay <= 0",
+}
+"""What each alarm code the emulator raises means (human output and README glossary).  LM131R1's
+EXECUTIVE calls BAILOUT1 with OCT 31201 / 31202 (machine.toml no_vac / no_coreset), where Luminary
+099 (Apollo 11) had OCT 1201 / 1202: the same alarms."""
+
+
+def _num(x, digits: int = 2, strip: bool = False) -> str:
+    """A float rounded for people to `digits` decimals (`strip`: without trailing zeros); '?' for None."""
+    if x is None:
+        return "?"
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        return str(x)
+    s = f"{x:.{digits}f}"
+    if strip and "." in s:
+        s = s.rstrip("0").rstrip(".")
+    return s[1:] if s.startswith("-") and float(s) == 0 else s
+
+
+def _g(x) -> str:
+    """A setting (a TLOSS percentage, a time) as written: up to 3 decimals, no trailing zeros."""
+    return _num(x, 3, strip=True)
+
+
+def tloss_words(model) -> str:
+    """A TLOSS model in words: 'TLOSS 25 %', 'TLOSS profile 0 -> 60 % (peak 60 %)' ..."""
+    if not isinstance(model, dict):
+        return "TLOSS ?"
+    if "percent" in model:
+        return f"TLOSS {_g(model['percent'])} %"
+    if "profile" in model:
+        pts = model["profile"]
+        vals = " -> ".join(f"{_g(p)} %" for _, p in pts[:4]) + (" -> ..." if len(pts) > 4 else "")
+        return (f"TLOSS profile {vals} over {_g(pts[0][0])}-{_g(pts[-1][0])} s "
+                f"(peak {_g(max(p for _, p in pts))} %)")
+    if "sources" in model:
+        return f"TLOSS from {len(model['sources'])} counter source(s)"
+    if "bursts" in model:
+        b = model["bursts"]
+        return f"TLOSS in bursts of {b.get('mct')} MCT every {_g(b.get('period_ms'))} ms"
+    return "TLOSS ?"
+
+
+def _alarm_line(alarms: list) -> list[str]:
+    if not alarms:
+        return ["alarms: none"]
+    by: dict[str, list] = {}
+    for a in alarms:
+        by.setdefault(str(a.get("code")), []).append(a.get("t_s"))
+    parts = []
+    for code, ts in by.items():
+        when = f"at {_num(ts[0], 1)} s" if len(ts) == 1 else f"x{len(ts)}, first at {_num(ts[0], 1)} s"
+        parts.append(f"{code} {when}")
+    lines = [f"alarms ({len(alarms)}): " + "; ".join(parts)]
+    for code in by:
+        if code in ALARM_WORDS:
+            lines.append(f"  {code}: {ALARM_WORDS[code]}")
+    return lines
+
+
+def human_summary(s: dict, lateness_test: bool | None = None) -> str:
+    """The summary of `tloss run` for people: rounded numbers, plain words (`--json` keeps them all).
+    `lateness_test`: whether the program has the 2LATE466 test (None: not known)."""
+    from .results import touchdown_criteria_text, touchdown_exceeded, touchdown_outcome
 
     g = s.get
     p66 = g("p66") or {}
     lat = p66.get("lateness_s") or {}
-    lines = [f"{g('scenario')} / {g('program')}, TLOSS {g('tloss_percent')} %, seed {g('seed')}: "
-             f"{g('sim_end_s')} s simulated"]
-    lines.append(f"P66: {p66.get('servicer_passes')} lateness tests, {p66.get('omissions')} omitted, "
-                 f"{p66.get('throttlings')} throttlings; lateness max {lat.get('max')} s, "
-                 f"mean {lat.get('mean')} s")
-    alarms = g("alarms") or []
-    if alarms:
-        shown = ", ".join(f"{a.get('code')} at {a.get('t_s')} s" for a in alarms[:8])
-        more = f" and {len(alarms) - 8} more" if len(alarms) > 8 else ""
-        lines.append(f"alarms ({len(alarms)}): {shown}{more}")
+    model = g("tloss_model")
+    tl = tloss_words(model) if model is not None else f"TLOSS {_g(g('tloss_percent'))} %"
+    lines = [f"{g('scenario')} / {g('program')}, {tl}, seed {g('seed')}: {_g(g('sim_end_s'))} s simulated"]
+    passes = p66.get("servicer_passes") or 0
+    if not passes:
+        lines.append("P66: no pass ran")
     else:
-        lines.append("alarms: none")
+        s66 = f"P66: {passes} passes, {p66.get('omissions')} omitted, {p66.get('throttlings')} throttlings"
+        if lateness_test is False:
+            s66 += f" ({g('program')} has no lateness test: no pass can be omitted)"
+        else:
+            s66 += (f"; lateness (2LATE466 test, TIME - PIPTIME) max {_num(lat.get('max'))} s, "
+                    f"mean {_num(lat.get('mean'))} s")
+        lines.append(s66)
+    lines += _alarm_line(g("alarms") or [])
     lines.append(f"restarts: {g('restarts')}; most jobs in RODCOMP at once: {g('rodcomp_max_concurrency')}")
     td = g("touchdown")
     if td:
-        lines.append(f"touchdown at {td.get('t_s')} s: vz {td.get('vz_mps')} m/s, vh {td.get('vh_mps')} m/s, "
-                     f"tilt {td.get('tilt_deg')} deg ({touchdown_outcome(td)})")
+        outcome = touchdown_outcome(td)
+        why = touchdown_exceeded(td)
+        word = outcome + (f": {', '.join(why)} over the limit" if why else "")
+        lines.append(f"touchdown at {_num(td.get('t_s'), 1)} s: vz {_num(td.get('vz_mps'))} m/s, "
+                     f"vh {_num(td.get('vh_mps'))} m/s, tilt {_num(td.get('tilt_deg'), 1)} deg ({word})")
+        if not passes and not g("p64"):
+            lines.append("  P66 never ran: the LM came down on its entry thrust, not under P66")
+        lines.append(f"  ({touchdown_criteria_text()})")
     else:
-        lines.append("touchdown: none before the end of the run")
+        end = g("end_state")
+        if end:
+            lines.append(f"touchdown: none before the end of the run; at {_num(end.get('t_s'), 1)} s the LM was at "
+                         f"{_num(end.get('h_m'), 1)} m, vz {_num(end.get('vz_mps'))} m/s, "
+                         f"vh {_num(end.get('vh_mps'))} m/s")
+        else:
+            lines.append("touchdown: none before the end of the run")
     cpu = g("cpu") or {}
 
     def pc(x):
@@ -159,8 +286,45 @@ def human_summary(s: dict) -> str:
 
     lines.append(f"cpu: busy {pc(cpu.get('busy'))}, idle {pc(cpu.get('idle'))}, "
                  f"stolen {pc(cpu.get('stolen'))}; largest throttle step "
-                 f"{(g('throttle') or {}).get('max_step_pct')} %")
+                 f"{_num((g('throttle') or {}).get('max_step_pct'), 1)} %")
     return "\n".join(lines) + "\n"
+
+
+def _lateness_test(cfg) -> bool | None:
+    """Whether the run's program (with its padload overrides) has the 2LATE466 lateness test."""
+    try:
+        from .recording import checker_section
+
+        return bool(checker_section(cfg)["promises"]["lateness_test"])
+    except Exception:  # a stand-in runner's config, or no such program: not known
+        return None
+
+
+def _end_state(lm) -> dict:
+    st = lm.state()
+    return {k: st[k] for k in ("t_s", "h_m", "vz_mps", "vh_mps", "tilt_deg")}
+
+
+def _execute(cfg, trace=None) -> dict:
+    """Run one descent; the summary gains ``end_state`` (the LM at the end of the run: t_s, h_m,
+    vz_mps, vh_mps, tilt_deg, from ``runner.Run.lm``) when the real runner is in use."""
+    r = _runner()
+    if getattr(r.run, "__module__", None) == r.__name__ and hasattr(r, "Run"):
+        one = r.Run(cfg, trace)
+        summary = one.execute()
+        summary["end_state"] = _end_state(one.lm)
+        return summary
+    return r.run(cfg, trace=trace) if trace is not None else r.run(cfg)
+
+
+def _note_tloss_replaced(args) -> None:
+    """Say so (stderr) when --tloss replaces a scenario's own TLOSS model that is not a constant."""
+    if getattr(args, "tloss", None) is None:
+        return
+    own = _scenario_tloss(args.scenario, _sets(args))
+    if own is not None:
+        print(f"tloss: note: --tloss {_g(args.tloss)} replaces the scenario's own TLOSS model "
+              f"({tloss_words(own)}) with a constant", file=sys.stderr)
 
 
 def trace_text(records, path: str, meta: dict) -> str:
@@ -193,6 +357,8 @@ def read_trace_file(path: str) -> list:
     (executive.tracefile JSON lines)."""
     from .timeline import csvfmt
 
+    if path == "-":
+        return _records_from_stdin()
     if path.lower().endswith(".csv"):
         try:
             with open(path, encoding="utf-8", newline="") as f:
@@ -209,50 +375,122 @@ def read_trace_file(path: str) -> list:
         raise InputError(str(e)) from None
 
 
+def _summary_text(args, summary, cfg) -> str:
+    return _dump(summary) + "\n" if args.json else human_summary(summary, _lateness_test(cfg))
+
+
+def _records_from_stdin() -> list:
+    """Records of a trace file (or a trace CSV) read from stdin (`--input -`)."""
+    import tempfile
+
+    from executive.tracefile import TraceFileError, load_trace
+
+    from .timeline import csvfmt
+
+    data = sys.stdin.read()
+    if data.startswith("tick,") or data.startswith("\ufefftick,"):
+        try:
+            return csvfmt.read(data)
+        except (KeyError, ValueError, TypeError) as e:
+            raise InputError(f"stdin: not a trace CSV ({e})") from None
+    with tempfile.TemporaryDirectory(prefix="tloss-stdin-") as d:
+        path = os.path.join(d, "stdin.jsonl")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(data)
+        try:
+            return load_trace(path)
+        except TraceFileError as e:
+            raise InputError(str(e).replace(path, "stdin")) from None
+
+
 def cmd_run(args) -> int:
     r = _runner()
     cfg = _build_config(args, args.tloss, args.seed)
+    _note_tloss_replaced(args)
+    to_stdout = args.trace == "-"
     trace = None
-    if args.trace:
+    if args.trace and not to_stdout:
         _check_dir(args.trace)
-    if args.trace and not args.check and trace_text([], args.trace, {}) is None:
-        # the trace-file format: stream it to disk as the run goes (bounded memory on long runs)
+    if args.trace and not args.check and (to_stdout or trace_text([], args.trace, {}) is None):
+        # the trace-file format: stream it to disk as the run goes (bounded memory on long runs);
+        # `--trace -` streams to a temporary file, then copies it to stdout (the summary goes to stderr)
         from executive.trace import Trace
         from executive.tracefile import TraceSink
 
-        if os.path.isdir(args.trace):
+        if not to_stdout and os.path.isdir(args.trace):
             raise InputError(f"cannot write {args.trace}: Is a directory")
         label = getattr(r, "tloss_percent_label", None)
         tl = cfg.get("tloss")
         meta = trace_header(cfg, {"scenario": cfg.get("scenario"), "program": cfg.get("program"),
                                   "tloss_percent": label(tl) if label and tl else None,
                                   "seed": cfg.get("seed")})
+        tmpdir = None
+        path = args.trace
+        if to_stdout:
+            import tempfile
+
+            tmpdir = tempfile.TemporaryDirectory(prefix="tloss-trace-")
+            path = os.path.join(tmpdir.name, "trace.jsonl")
         try:
-            sink = TraceSink(args.trace, header=meta)
-        except OSError as e:
-            raise InputError(f"cannot write {args.trace}: {e.strerror or e}") from None
-        try:
-            summary = r.run(cfg, trace=Trace(detail=True, keep=False, sink=sink))
-            sink.close()
-        except OSError as e:
-            sink.abort()
-            raise InputError(f"cannot write {args.trace}: {e.strerror or e}") from None
-        except BaseException:
-            sink.abort()
-            raise
-        _out(_dump(summary) + "\n" if args.json else human_summary(summary))
+            try:
+                sink = TraceSink(path, header=meta)
+            except OSError as e:
+                raise InputError(f"cannot write {args.trace}: {e.strerror or e}") from None
+            try:
+                summary = _execute(cfg, trace=Trace(detail=True, keep=False, sink=sink))
+                sink.close()
+            except OSError as e:
+                sink.abort()
+                raise InputError(f"cannot write {args.trace}: {e.strerror or e}") from None
+            except BaseException:
+                sink.abort()
+                raise
+            if to_stdout:
+                import shutil
+
+                with open(path, encoding="utf-8") as f:
+                    shutil.copyfileobj(f, sys.stdout)
+                sys.stdout.flush()
+        finally:
+            if tmpdir is not None:
+                tmpdir.cleanup()
+        text = _summary_text(args, summary, cfg)
+        if to_stdout:
+            sys.stderr.write(text)
+        else:
+            _out(text)
         return 0
     if args.trace or args.check:  # --check also needs the detailed trace
         from executive.trace import Trace
 
         trace = Trace(detail=True)
-    summary = r.run(cfg, trace=trace) if trace is not None else r.run(cfg)
+    summary = _execute(cfg, trace)
     header = trace_header(cfg, summary) if trace is not None else None
     if args.trace:
-        write_trace_file(trace.records, args.trace, header)
+        if to_stdout:       # --check with --trace -: the trace-file format on stdout, the summary on stderr
+            _out(_trace_file_text(trace.records, header))
+        else:
+            write_trace_file(trace.records, args.trace, header)
     status = check_run(trace.records, header) if args.check else 0  # violations: stderr, 1
-    _out(_dump(summary) + "\n" if args.json else human_summary(summary))
+    text = _summary_text(args, summary, cfg)
+    if to_stdout:
+        sys.stderr.write(text)
+    else:
+        _out(text)
     return status
+
+
+def _trace_file_text(records, header) -> str:
+    """The trace-file format (executive.tracefile) as text, through a temporary file."""
+    import tempfile
+
+    from executive.tracefile import write_trace
+
+    with tempfile.TemporaryDirectory(prefix="tloss-trace-") as d:
+        path = os.path.join(d, "trace.jsonl")
+        write_trace(records, path, header=header)
+        with open(path, encoding="utf-8") as f:
+            return f.read()
 
 
 def _meta(summary: dict) -> dict:
@@ -291,6 +529,8 @@ def _sweep_defaults(args) -> None:
             args.seed = prev["sweep_seed"]
         if args.job_cost_scale is None and isinstance(prev.get("job_cost_scale"), (int, float)):
             args.job_cost_scale = prev["job_cost_scale"]
+        if not args.sets and isinstance(prev.get("sets"), list):
+            args.sets = [tuple(kv) for kv in prev["sets"]]
     for k, v in SWEEP_DEFAULTS.items():
         if getattr(args, k) is None:
             setattr(args, k, v)
@@ -302,15 +542,32 @@ def cmd_sweep(args) -> int:
     from .progress import RichProgress
     from .regime import render
 
+    if args.out == "-":
+        raise InputError("--out -: a sweep writes a directory, not stdout (the regime table goes to stdout)")
+    if args.resume and not args.out:
+        raise InputError("--resume needs --out DIR, the directory of the sweep to finish")
+    if args.resume and not os.path.exists(os.path.join(args.out, sweep.MANIFEST)):
+        raise InputError(f"--resume: {args.out} holds no sweep to finish (no {sweep.MANIFEST}); "
+                         "drop --resume to start one")
     _sweep_defaults(args)
     grid = parse_grid(args.tloss)
     plot_files = []
     for p in args.plot or []:
+        if p == "-":
+            raise InputError("--plot -: a plot is written to a file (.png, .svg, .pdf), not stdout")
         plot_files += [t for t, _ in plot.targets(p)]
+    for t in plot_files:          # before any run: a sweep must not run for an hour, then refuse its plot
+        if os.path.isdir(t):
+            raise InputError(f"cannot write {t}: Is a directory")
+        _check_dir(t)
     spec = sweep.Spec(scenario=args.scenario, program=args.program, grid=grid, seeds=args.seeds,
                       job_cost_scale=args.job_cost_scale,
-                      sweep_seed=args.seed)
+                      sweep_seed=args.seed, sets=_sets(args))
     plan = sweep.make_plan(spec)
+    own = _scenario_tloss(args.scenario, spec.sets)
+    if own is not None:
+        print(f"tloss sweep: note: every run of the sweep has a constant TLOSS from --tloss, in place of the "
+              f"scenario's own TLOSS model ({tloss_words(own)})", file=sys.stderr)
     out = args.out or f"tloss-sweep-{plan.config_hash.split(':')[1][:10]}"
     jobs = args.jobs or os.cpu_count() or 1
     if args.executor == "serial":
@@ -349,34 +606,50 @@ def cmd_sweep(args) -> int:
 
 # --- tloss timeline ------------------------------------------------------------------------------
 
+def timeline_format(fmt: str | None, output: str | None) -> str:
+    """The timeline format: --format, else the -o file's extension (.txt .json .vcd .csv .html .htm),
+    else text for stdout; an unknown extension without --format is bad input."""
+    from . import timeline
+
+    if fmt is not None:
+        return fmt
+    if not output or output == "-":
+        return "text"
+    ext = os.path.splitext(output)[1].lower()
+    if ext not in timeline.EXTENSIONS:
+        known = " ".join(sorted(timeline.EXTENSIONS))
+        raise InputError(f"-o {output}: cannot tell the format from {ext or 'no extension'!r} "
+                         f"(known: {known}); name one with --format")
+    return timeline.EXTENSIONS[ext]
+
+
 def cmd_timeline(args) -> int:
     from executive.trace import Trace
 
     from . import timeline
 
-    fmt = args.format
-    if fmt is None:
-        fmt = timeline.EXTENSIONS.get(os.path.splitext(args.output or "")[1].lower(), "text")
+    fmt = timeline_format(args.format, args.output)
     if args.t_from is not None and args.t_to is not None and args.t_to <= args.t_from:
-        raise InputError(f"--to {args.t_to} must be after --from {args.t_from}")
+        raise InputError(f"--to {args.t_to:g} must be after --from {args.t_from:g}")
     if args.output and args.output != "-":
         _check_dir(args.output)
     if args.input:
-        if any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed")):
-            raise InputError("--input renders a recorded trace: drop --scenario/--program/--tloss/--seed")
+        if any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed")) or getattr(args, "sets", None):
+            raise InputError("--input renders a recorded trace: drop --scenario/--program/--tloss/--seed/--set")
         records = read_trace_file(args.input)
-        meta = {"trace": os.path.basename(args.input)}
+        meta = {"trace": "stdin" if args.input == "-" else os.path.basename(args.input)}
     else:
-        r = _runner()
         cfg = _build_config(args, args.tloss, args.seed)
+        _note_tloss_replaced(args)
         trace = Trace(detail=True)
-        summary = r.run(cfg, trace=trace)
+        summary = _execute(cfg, trace)
         records, meta = trace.records, _meta(summary)
     t_from = None if args.t_from is None else seconds_to_ticks(args.t_from)
     t_to = None if args.t_to is None else seconds_to_ticks(args.t_to)
     end = max((r[0] for r in records), default=0)
     if t_from is not None and t_from >= end:
-        raise InputError(f"--from {args.t_from} s is not before the end of the trace ({end / TICKS_PER_SECOND:g} s)")
+        raise InputError(f"--from {args.t_from:g} s is not before the end of the trace ({end / TICKS_PER_SECOND:g} s); "
+                         "a longer run needs --set scenario.duration_s=SECONDS")
     text = timeline.render(fmt, records, t_from, t_to, meta=meta)
     if args.output and args.output != "-":
         _write_output(args.output, text)
@@ -394,6 +667,11 @@ def _listing(items) -> str:
 
 
 def cmd_scenarios(args) -> int:
+    if args.show:
+        from .scenario import template
+
+        _out(template(args.show))
+        return 0
     _out(_listing(_runner().scenarios()))
     return 0
 
@@ -433,6 +711,7 @@ def _add_run(sub) -> None:
                               "  tloss run --tloss 30 --trace run.jsonl  (trace file; .csv .json .vcd .html .txt "
                               "give that timeline format)")
     _scenario_args(r)
+    add_set_option(r)
     r.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
     r.add_argument("--trace", metavar="FILE", help="also write the detailed event trace to FILE")
     r.set_defaults(func=cmd_run)
@@ -452,6 +731,7 @@ def _add_sweep(sub) -> None:
                               "  tloss sweep --executor dask --scheduler tcp://host:8786\n"
                               "  tloss sweep --plot regime          (writes regime.png and regime.svg)")
     _scenario_args(s, tloss_help=None)
+    add_set_option(s)
     s.add_argument("--tloss", metavar="GRID",
                    help="TLOSS grid in percent: start:stop:step (stop included) or a comma list "
                         "(default 0:60:1)")
@@ -486,6 +766,7 @@ def _add_timeline(sub) -> None:
                               "  tloss timeline --format html -o p66.html --tloss 30\n"
                               "  tloss run --tloss 30 --trace t.jsonl && tloss timeline --input t.jsonl")
     _scenario_args(t)
+    add_set_option(t)
     t.add_argument("--from", dest="t_from", metavar="S", type=_seconds, help="start of the interval (s)")
     t.add_argument("--to", dest="t_to", metavar="S", type=_seconds, help="end of the interval (s)")
     t.add_argument("--format", choices=("text", "perfetto", "vcd", "csv", "html"),
@@ -498,9 +779,13 @@ def _add_timeline(sub) -> None:
 
 
 def _add_listings(sub) -> None:
-    sc = sub.add_parser("scenarios", help="list the built-in scenarios",
-                        description="List the built-in scenarios, one a line.",
-                        epilog="example:\n  tloss scenarios", formatter_class=Formatter)
+    sc = sub.add_parser("scenarios", help="list the built-in scenarios, or show one as a template",
+                        description="List the built-in scenarios, one a line; with --show NAME print that\n"
+                                    "scenario as a commented TOML template (every key, with what it means).",
+                        epilog="examples:\n  tloss scenarios\n  tloss scenarios --show hover-lr-bypassed\n"
+                               "  tloss scenarios --show apollo13-p66 > my.toml && tloss run --scenario my.toml",
+                        formatter_class=Formatter)
+    sc.add_argument("--show", metavar="NAME", help="print the built-in scenario NAME as a commented template")
     sc.set_defaults(func=cmd_scenarios)
     pr = sub.add_parser("programs", help="list the program revisions",
                         description="List the program revisions, one a line.",

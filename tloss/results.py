@@ -48,18 +48,38 @@ COLUMNS = [c for c, _ in LEAD + KNOWN]
 TYPES = dict(LEAD + KNOWN)
 
 
+TOUCHDOWN_CRITERIA = (("vz_mps", "|vz|", SOFT_VZ_MPS, "m/s"), ("vh_mps", "|vh|", SOFT_VH_MPS, "m/s"),
+                      ("tilt_deg", "tilt", SOFT_TILT_DEG, "deg"))
+"""The one statement of the soft-touchdown test: (summary key, word, limit, unit); every output that
+calls a touchdown soft or hard (run summary, regime table, results rows, README) uses it."""
+
+
+def touchdown_criteria_text() -> str:
+    """The soft-touchdown criteria in words, e.g. 'soft: |vz| <= 3.05 m/s, |vh| <= 1.22 m/s and tilt
+    <= 12 deg at first footpad contact; else hard'."""
+    parts = [f"{word} <= {limit:.3g} {unit}" for _, word, limit, unit in TOUCHDOWN_CRITERIA]
+    return f"soft: {', '.join(parts[:-1])} and {parts[-1]} at touchdown (a footpad on the surface); else hard"
+
+
+def touchdown_exceeded(td) -> list[str]:
+    """The criteria a touchdown breaks, as words ('|vz|', '|vh|', 'tilt'); [] for a soft one."""
+    out = []
+    for key, word, limit, _ in TOUCHDOWN_CRITERIA:
+        try:
+            v = abs(float(td.get(key) or 0.0))
+        except (TypeError, ValueError):
+            out.append(word)
+            continue
+        if not v <= limit:
+            out.append(word)
+    return out
+
+
 def touchdown_outcome(td) -> str:
-    """'none' (no touchdown in the run), 'soft' (inside the envelope above) or 'hard'."""
+    """'none' (no touchdown in the run), 'soft' (inside every criterion of TOUCHDOWN_CRITERIA) or 'hard'."""
     if not td:
         return "none"
-    try:
-        vz = abs(float(td.get("vz_mps") or 0.0))
-        vh = abs(float(td.get("vh_mps") or 0.0))
-        tilt = abs(float(td.get("tilt_deg") or 0.0))
-    except (TypeError, ValueError):
-        return "hard"
-    ok = vz <= SOFT_VZ_MPS and vh <= SOFT_VH_MPS and tilt <= SOFT_TILT_DEG
-    return "soft" if ok else "hard"
+    return "hard" if touchdown_exceeded(td) else "soft"
 
 
 def _flat(d: dict, prefix: str, out: dict) -> None:

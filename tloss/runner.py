@@ -41,7 +41,7 @@ from tasks.phases import phase_5_4
 from .models import tloss_model, tloss_percent_label
 from .errors import InputError
 from .metrics import summarize
-from .scenario import builtin_names, resolve, validate
+from .scenario import apply_sets, builtin_names, resolve, validate
 
 __all__ = ["build_config", "run", "Run", "scenarios", "programs"]
 
@@ -74,10 +74,11 @@ def _pct(x, what="--tloss") -> float:
     return float(x)
 
 
-def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides) -> dict:
-    """Resolve a scenario (built-in name or TOML path) and the command-line overrides into a config."""
+def build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, **overrides) -> dict:
+    """Resolve a scenario (built-in name or TOML path) and the command-line overrides into a config.
+    ``sets``: (KEY, value) pairs of ``--set KEY=VALUE`` (tloss.scenario.apply_sets), applied first."""
     name, raw = resolve(scenario)
-    raw = copy.deepcopy(raw)
+    raw = copy.deepcopy(raw) if not sets else apply_sets(raw, sets)
     if not isinstance(raw, dict) or "scenario" not in raw:
         raise InputError(f"{name}: missing [scenario] table")
     if not isinstance(raw["scenario"], dict):

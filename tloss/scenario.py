@@ -313,3 +313,209 @@ def _tloss(t, duration_s: float) -> dict:
     if mct * TICKS_PER_MCT >= per * TICKS_PER_MS:
         raise InputError("tloss.bursts steal 100 % or more of the processor")
     return {"bursts": {"mct": int(mct), "period_ms": per, "phase_ms": ph}}
+
+
+# --- --set KEY=VALUE (command-line overrides of any scenario key) ----------------------------------
+
+_TLOSS_MODELS = ("percent", "profile", "sources", "bursts")
+
+
+def parse_set(text: str) -> tuple[str, object]:
+    """``KEY=VALUE`` -> (KEY, value).  KEY is a dotted path into the scenario file (``initial.h_m``,
+    ``scenario.duration_s``, ``padload.TAUHZ``, ``tloss.profile``, ``p64.config``, ``crew``); VALUE is a
+    TOML value (``40.0``, ``true``, ``[[0.0, 0.0], [30.0, 20.0]]``, ``{ mct = 100, period_ms = 10.0 }``,
+    ``"text"``), or, when it does not parse as one, the text itself (``p64.config=A``)."""
+    key, sep, value = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise InputError(f"--set {text!r}: use KEY=VALUE (e.g. initial.h_m=30)")
+    parts = key.split(".")
+    if any(not p for p in parts):
+        raise InputError(f"--set {text!r}: {key!r} is not a dotted key")
+    if parts[0] not in _TOP:
+        raise InputError(f"--set {key}: unknown table {parts[0]!r} (known: {', '.join(sorted(_TOP))})")
+    if len(parts) == 1 and parts[0] != "crew":
+        raise InputError(f"--set {key}: name a key of [{key}], e.g. {key}.<key>=VALUE")
+    try:
+        v = tomllib.loads(f"v = {value.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        v = value.strip()
+    return key, v
+
+
+def apply_sets(raw: dict, sets) -> dict:
+    """A copy of the raw scenario dict with each (KEY, value) of ``sets`` put in place (see
+    ``parse_set``), in order.  Setting one of [tloss]'s models (``tloss.percent``, ``tloss.profile``
+    ...) replaces the table, which holds exactly one.  Nothing is checked here: ``validate`` checks the
+    result exactly as it checks a file."""
+    import copy
+
+    out = copy.deepcopy(raw)
+    for key, value in sets or ():
+        parts = key.split(".") if isinstance(key, str) else list(key)
+        if parts == ["crew"]:
+            out["crew"] = copy.deepcopy(value)
+            continue
+        if parts[0] == "tloss" and len(parts) >= 2 and parts[1] in _TLOSS_MODELS:
+            t = out.get("tloss")
+            if not isinstance(t, dict) or parts[1] not in t:
+                out["tloss"] = {}
+        node = out
+        for i, p in enumerate(parts[:-1]):
+            nxt = node.get(p)
+            if nxt is None:
+                nxt = node[p] = {}
+            elif not isinstance(nxt, dict):
+                raise InputError(f"--set {key}: {'.'.join(parts[:i + 1])} is not a table")
+            node = nxt
+        node[parts[-1]] = copy.deepcopy(value)
+    return out
+
+
+# --- `tloss scenarios --show NAME`: a scenario as a commented template ---------------------------
+
+FIELDS = {
+    "scenario": [
+        ("name", '"my-scenario"', "the name reports carry"),
+        ("description", '"one line"', "shown by `tloss scenarios`"),
+        ("program", f'"{revisions.DEFAULT}"', "a program revision (`tloss programs`)"),
+        ("duration_s", "120.0", "longest simulated time, s (0 < duration_s <= 3600)"),
+        ("after_touchdown_s", "2.0", "keep running this long after touchdown, s"),
+        ("seed", "1", "random seed: it changes only the landing-radar noise (`--seed`)"),
+    ],
+    "initial": [
+        ("h_m", "40.0", "nav-base height above the surface, m"),
+        ("vz_mps", "0.0", "vertical velocity, m/s, up positive"),
+        ("vh_mps", "0.0", "horizontal velocity, m/s, downrange (or vx_down_mps / vy_mps)"),
+        ("vx_down_mps", "0.0", "downrange velocity, m/s"),
+        ("vy_mps", "0.0", "cross-range velocity, m/s"),
+        ("y_m", "0.0", "cross-range position, m"),
+        ("z_m", "0.0", "downrange position, m"),
+        ("mass_kg", "7000.0", "LM mass, kg (2000..20000; default: the plant's)"),
+        ("cdu_deg", "[0.0, 0.0, 0.0]", "IMU gimbal angles, deg"),
+        ("thrust_N", "0.0", "descent-engine thrust at t = 0, N (default: hover thrust)"),
+        ("manual_thrust_N", "0.0", "thrust under manual throttle, N"),
+    ],
+    "options": [
+        ("lrbypass", "false", "LRBYPASS: no radar reads, radar jobs or R12 processing"),
+        ("flundisp", "false", "FLUNDISP: P66 passes end without a display"),
+        ("job_cost_scale", "1.0", "multiplies every job cost of the cost table (sensitivity)"),
+    ],
+    "tloss": [
+        ("percent", "0.0", "constant TLOSS, % of processor time stolen (0 <= percent < 100)"),
+        ("profile", "[[0.0, 0.0], [120.0, 60.0]]", "piecewise linear: [time_s, percent] points"),
+        ("sources", "[{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]", "counter inputs, 1 MCT per count"),
+        ("bursts", "{ mct = 128, period_ms = 10.0, phase_ms = 0.0 }", "discrete blocks of stolen time"),
+    ],
+    "p64": [
+        ("config", '"B"', "Memo 194 configuration A | B | C"),
+        ("fix", "false", "the memo's fix (|LAND| doubled first: 1/16-m grid)"),
+        ("quant_mode", '"m194"', "m194 | coordinate | none"),
+        ("alt_m", "2200.0", "high-gate altitude, m"),
+        ("range_m", "7900.0", "range to the site, m"),
+        ("hdot_mps", "-45.0", "vertical velocity, m/s"),
+        ("vdown_mps", "150.0", "downrange velocity, m/s"),
+        ("vy_mps", "0.0", "cross-range velocity, m/s"),
+        ("frame_rot_mrad", "0.0", "guidance-frame rotation, mrad"),
+        ("mass_kg", "7000.0", "LM mass, kg"),
+        ("tgo_guess_s", "149.0", "first time-to-go guess, s"),
+        ("t_ref_s", "0.0", "reference time, s"),
+    ],
+}
+"""Every key of every scenario table with an example value and its meaning (the template of
+``template``; ``validate`` is the authority on ranges)."""
+
+CREW_ACTIONS = [
+    'action = "rod_click"   value = +1 (less descent rate) or -1',
+    'action = "throttle"    value = "auto" | "manual"  (manual_thrust_N = ...)',
+    'action = "attitude"    value = "auto" | "hold"',
+    'action = "engine_arm"  value = true | false',
+    'action = "proceed"     PROCEED on the flashing V06N60 (in P64: V06N64, P64CEED)',
+    'action = "extra_jobs"  value = 8  prio = 0o10   (a burst of extra NOVAC jobs: a load study)',
+    'action = "lpd_click"   value = { az = 1, el = -2 }  (LPD redesignation clicks, P64)',
+]
+
+
+def toml_value(v) -> str:
+    """A value as TOML (inline tables and arrays): what ``--set`` and the template write."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        r = repr(v)
+        return r if ("." in r or "e" in r or "n" in r) else r + ".0"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{_toml_key(k)} = {toml_value(x)}" for k, x in v.items()) + " }"
+    raise TypeError(f"no TOML form for {v!r}")
+
+
+def _toml_key(k: str) -> str:
+    return k if k.replace("_", "").replace("-", "").isalnum() and not k[:1].isdigit() else toml_value(k)
+
+
+def _line(key: str, value: str, doc: str, on: bool) -> str:
+    text = f"{'' if on else '# '}{key} = {value}"
+    return f"{text:<44} # {doc}"
+
+
+def template(name: str) -> str:
+    """The built-in scenario `name` as a commented TOML template: its own keys set, every other key
+    commented out with an example value, each with what it means.  The text is a valid scenario file
+    that validates to the same configuration as the built-in."""
+    if name not in builtin_names():
+        raise InputError(f"unknown scenario {name!r} (built in: {', '.join(builtin_names())})")
+    text = (BUILTIN / f"{name}.toml").read_text(encoding="utf-8")
+    raw = tomllib.loads(text)
+    head = [ln for ln in text.splitlines() if ln.startswith("#")]
+    first_table = next((i for i, ln in enumerate(text.splitlines()) if ln.startswith("[")), 0)
+    head = [ln for ln in text.splitlines()[:first_table] if ln.startswith("#")]
+    out = [f"# Scenario {name!r} as a template: `tloss scenarios --show {name} > my.toml`, edit it, then",
+           "# `tloss run --scenario my.toml`.  Lines commented out are the keys this scenario leaves at",
+           "# their defaults, with an example value; a table left out entirely takes the defaults.",
+           "# Any key can also be set on the command line: --set TABLE.KEY=VALUE (e.g. --set initial.h_m=30).",
+           "# The seed changes only the landing-radar noise.", ""]
+    out += head + ([""] if head else [])
+    for table in ("scenario", "initial", "options", "padload", "tloss", "p64"):
+        have = raw.get(table)
+        if table == "padload":
+            if have:
+                out.append("[padload]                                    # overrides of the program's "
+                           "padload, by listing name")
+                out += [f"{_toml_key(k)} = {toml_value(v)}" for k, v in have.items()]
+            else:
+                out.append('# [padload]                                  # overrides by listing name: '
+                           'TAUHZ = 5.0, "2LATE466" = 150 ...')
+            out.append("")
+            continue
+        if table == "p64" and have is None:
+            out.append("# [p64]                                      # start at high gate in P64 ([initial] "
+                       "is then ignored); keys (example values: the Apollo 14 high gate, p64_guidance.md 6.2):")
+            out += ["#   " + _line(k, v, d, True) for k, v, d in FIELDS["p64"]]
+            out.append("")
+            continue
+        on_table = have is not None
+        doc = {"scenario": "", "initial": "the LM at t = 0", "options": "",
+               "tloss": "exactly one of the four models", "p64": "start at high gate in P64"}[table]
+        head_line = f"{'' if on_table else '# '}[{table}]"
+        out.append(f"{head_line:<44} # {doc}" if doc else head_line)
+        have = have or {}
+        for k, example, d in FIELDS[table]:
+            if k in have:
+                out.append(_line(k, toml_value(have[k]), d, True))
+            else:
+                out.append(_line(k, example, d, False))
+        out.append("")
+    crew = raw.get("crew") or []
+    for ev in crew:
+        out.append("[[crew]]")
+        out += [f"{_toml_key(k)} = {oct(v) if k == 'prio' and isinstance(v, int) else toml_value(v)}"
+                for k, v in ev.items()]
+        out.append("")
+    out.append("# [[crew]]                                   # the crew's script, in time order: t_s = ..., then")
+    out += [f"#   {a}" for a in CREW_ACTIONS]
+    return "\n".join(out).rstrip() + "\n"

@@ -109,6 +109,7 @@ class Spec:
     seeds: int = 1
     sweep_seed: int = 0
     job_cost_scale: float | None = None      # None: the scenario's own
+    sets: list | None = None                 # [[KEY, value], ...] of --set (tloss.scenario.apply_sets)
 
     def params(self) -> dict:
         p = {"scenario": self.scenario, "program": self.program,
@@ -116,6 +117,8 @@ class Spec:
              "sweep_seed": self.sweep_seed}
         if self.job_cost_scale is not None:
             p["job_cost_scale"] = self.job_cost_scale
+        if self.sets:
+            p["sets"] = [[k, v] for k, v in self.sets]
         return p
 
 
@@ -140,6 +143,8 @@ def make_plan(spec: Spec, build_config=None) -> Plan:
         for r in range(spec.seeds):
             seed = derive_seed(spec.sweep_seed, r)
             extra = {} if spec.job_cost_scale is None else {"job_cost_scale": spec.job_cost_scale}
+            if spec.sets:
+                extra["sets"] = [[k, v] for k, v in spec.sets]
             cfg = build_config(scenario=spec.scenario, program=spec.program, tloss=float(t), seed=seed, **extra)
             try:
                 c = canonical(cfg)
