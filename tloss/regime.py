@@ -17,6 +17,8 @@ from __future__ import annotations
 
 from collections import Counter
 
+from .results import touchdown_criteria_text, touchdown_exceeded
+
 
 def _f(x):
     return None if x is None else float(x)
@@ -40,6 +42,9 @@ def levels(rows: list[dict]) -> list[dict]:
                 if c != "01466":
                     other[c] += 1
         outcomes = Counter(r.get("touchdown.outcome") or "none" for r in ok)
+        exceeded = Counter(w for r in ok if r.get("touchdown.outcome") == "hard"
+                           for w in touchdown_exceeded({k: r.get(f"touchdown.{k}")
+                                                        for k in ("vz_mps", "vh_mps", "tilt_deg")}))
         vz = [abs(float(r["touchdown.vz_mps"])) for r in ok if r.get("touchdown.vz_mps") is not None]
         out.append({
             "tloss_percent": t,
@@ -54,6 +59,7 @@ def levels(rows: list[dict]) -> list[dict]:
             "other_alarms": dict(sorted(other.items())),
             "restarts": sum(int(r.get("restarts") or 0) for r in ok),
             "touchdown": dict(sorted(outcomes.items())),
+            "touchdown_exceeded": dict(sorted(exceeded.items())),
             "max_abs_vz_mps": max(vz) if vz else None,
             "lockout": bool(ok) and passes > 0 and all(
                 int(r.get("p66.servicer_passes") or 0) > 0
@@ -101,11 +107,15 @@ def _pct(x) -> str:
     return s
 
 
-def _outcome(td: dict) -> str:
+def _outcome(td: dict, exceeded: dict | None = None) -> str:
+    """The touchdown cell: 'soft', 'hard:vh' (the criteria broken), or counts 'soft:2 hard:1'."""
     if not td:
         return "-"
+    order = ["|vz|", "|vh|", "tilt"]
+    why = ",".join(w.strip("|") for w in sorted(exceeded or {}, key=lambda w: order.index(w) if w in order else 9))
     if len(td) == 1:
-        return next(iter(td))
+        k = next(iter(td))
+        return f"{k}:{why}" if k == "hard" and why else k
     return " ".join(f"{k}:{v}" for k, v in td.items())
 
 
@@ -123,27 +133,32 @@ def render(reg: dict, title: str = "") -> str:
     if title:
         lines.append(title)
     hdr = (f"{'TLOSS %':>7} {'runs':>4} {'passes':>6} {'omitted':>7} {'rate':>6} {'01466':>5} "
-           f"{'other alarms':<14} {'rstrt':>5} {'touchdown':<10} {'|vz| m/s':>8}  regime")
+           f"{'other alarms':<12} {'rstrt':>5} {'touchdown':<12} {'|vz| m/s':>8}  regime")
     lines.append(hdr)
     lines.append("-" * len(hdr))
     for l in lv:
         rate = "-" if l["omission_rate"] is None else f"{100 * l['omission_rate']:5.1f}%"
         other = ",".join(f"{c}x{n}" if n > 1 else c for c, n in l["other_alarms"].items()) or "-"
-        if len(other) > 14:
-            other = other[:13] + "+"
-        td = _outcome(l["touchdown"])
+        if len(other) > 12:
+            other = other[:11] + "+"
+        td = _outcome(l["touchdown"], l.get("touchdown_exceeded"))
         if l["failed"]:
             td = f"{td} ({l['failed']} failed)" if td != "-" else f"{l['failed']} failed"
         vz = "-" if l["max_abs_vz_mps"] is None else f"{l['max_abs_vz_mps']:.2f}"
         m = marks.get(l["tloss_percent"])
         lines.append(
             f"{_pct(l['tloss_percent']):>7} {l['runs']:>4} {l['passes']:>6} {l['omissions']:>7} "
-            f"{rate:>6} {l['alarm_01466']:>5} {other:<14} {l['restarts']:>5} {td:<10} {vz:>8}"
+            f"{rate:>6} {l['alarm_01466']:>5} {other:<12} {l['restarts']:>5} {td:<12} {vz:>8}"
             + (f"  <- {', '.join(m)}" if m else ""))
     lines.append("")
+    lines.append("passes: P66 passes (servicer_passes in the JSON), each making the 2LATE466 lateness test where")
+    lines.append("the program has one; omitted: passes that failed it; rate = omitted / passes")
+    lines.append(f"touchdown {touchdown_criteria_text()}")
+    lines.append("(hard:vh names the criteria a hard touchdown broke; |vz| m/s: the largest at the level)")
     none = [l["tloss_percent"] for l in lv if l["passes"] == 0 and l["runs"] > l["failed"]]
     if none:
-        lines.append(f"no P66 lateness test at all at: {_ranges(none, [l['tloss_percent'] for l in lv])} % TLOSS")
+        lines.append(f"no P66 pass ran at: {_ranges(none, [l['tloss_percent'] for l in lv])} % TLOSS "
+                     "(a touchdown there came on the entry thrust, not under P66)")
     for key, label in LABELS.items():
         t = th[key]
         if t["first"] is None:

@@ -55,10 +55,10 @@ calls a touchdown soft or hard (run summary, regime table, results rows, README)
 
 
 def touchdown_criteria_text() -> str:
-    """The soft-touchdown criteria in words, e.g. 'soft: |vz| <= 3.05 m/s, |vh| <= 1.22 m/s and tilt
-    <= 12 deg at first footpad contact; else hard'."""
+    """The soft-touchdown criteria in words: 'soft: |vz| <= 3.05 m/s, |vh| <= 1.22 m/s, tilt <= 12 deg
+    at touchdown; else hard'."""
     parts = [f"{word} <= {limit:.3g} {unit}" for _, word, limit, unit in TOUCHDOWN_CRITERIA]
-    return f"soft: {', '.join(parts[:-1])} and {parts[-1]} at touchdown (a footpad on the surface); else hard"
+    return f"soft: {', '.join(parts)} at touchdown; else hard"
 
 
 def touchdown_exceeded(td) -> list[str]:

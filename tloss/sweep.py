@@ -198,6 +198,42 @@ def run_batch(items: list, runner: str = DEFAULT_RUNNER) -> list[dict]:
 
 # --- executors -----------------------------------------------------------------------------------
 
+def _watch_parent(pid: int) -> None:
+    """Wait for process `pid` to end, then end this process at once (a worker whose sweep died,
+    even by kill -9, must not run on).  Linux: a pidfd becomes readable when the process ends;
+    elsewhere: poll every 0.5 s."""
+    import select
+
+    try:
+        fd = os.pidfd_open(pid)
+    except ProcessLookupError:
+        os._exit(70)
+    except (AttributeError, OSError):
+        fd = None
+    if fd is not None:
+        while True:
+            r, _, _ = select.select([fd], [], [])
+            if r:
+                os._exit(70)
+    while True:
+        time.sleep(0.5)
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            os._exit(70)
+        except PermissionError:  # pragma: no cover - someone else's process took the pid: it is gone
+            os._exit(70)
+
+
+def worker_init(parent_pid: int) -> None:
+    """The process pool's worker initializer: a daemon thread ends the worker when the sweep process
+    `parent_pid` ends (forkserver workers are children of the fork server, not of the sweep, so
+    PR_SET_PDEATHSIG on the parent would not do)."""
+    import threading
+
+    threading.Thread(target=_watch_parent, args=(parent_pid,), name="tloss-parent-watch", daemon=True).start()
+
+
 def _failed_batch(batch, exc) -> list[dict]:
     msg = f"{type(exc).__name__}: {exc}".splitlines()[0][:500]
     return [{"run_id": rid, "status": "failed", "error": f"worker failure: {msg}", "wall_s": 0.0}
@@ -233,7 +269,8 @@ class Engine:
             from concurrent.futures import ProcessPoolExecutor
 
             ctx = multiprocessing.get_context("forkserver" if sys.platform != "win32" else "spawn")
-            self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=ctx)
+            self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=ctx,
+                                             initializer=worker_init, initargs=(os.getpid(),))
         elif self.executor == "dask":
             import logging
 
@@ -378,17 +415,31 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
     `announce(todo, done, workers)`: called once the inputs are accepted and the runs start.
     """
     t0 = time.perf_counter()
+    created = not os.path.exists(out_dir)
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as e:
         raise InputError(f"cannot create output directory {out_dir}: {e.strerror or e}") from None
     if not os.access(out_dir, os.W_OK | os.X_OK):
         raise InputError(f"output directory {out_dir} is not writable")
+    lock_path = os.path.join(out_dir, ".lock")
+    new_lock = not os.path.exists(lock_path)
     lock = _lock(out_dir)
     try:
         return _run_locked(plan, out_dir, executor=executor, jobs=jobs, scheduler=scheduler,
                            resume=resume, batch=batch, runner=runner, progress=progress,
                            plot_files=plot_files, announce=announce, warn=warn, t0=t0)
+    except BaseException:
+        # a sweep that failed before writing anything (e.g. an unreachable Dask scheduler) leaves
+        # nothing behind: not a directory holding only the lock
+        if new_lock and os.listdir(out_dir) == [".lock"]:
+            try:
+                os.unlink(lock_path)
+                if created:
+                    os.rmdir(out_dir)
+            except OSError:
+                pass
+        raise
     finally:
         os.close(lock)
 
@@ -410,6 +461,29 @@ def _lock(out_dir: str) -> int:
     return fd
 
 
+def _short(v, n: int = 40) -> str:
+    if isinstance(v, list) and v and all(isinstance(x, str) for x in v):
+        text = ",".join(v)
+    else:
+        text = json.dumps(v, sort_keys=True) if not isinstance(v, str) else v
+    return text if len(text) <= n else text[:n - 3] + "..."
+
+
+def config_changes(old_manifest: dict, plan: Plan) -> str:
+    """What differs between a sweep's manifest and a new plan, in words: the sweep parameters that
+    changed ('seeds 1 -> 2, tloss_grid 0,10 -> 0,20'), else the model's data files, else the runs'
+    resolved configurations (a scenario file or the program data behind it changed)."""
+    was = old_manifest.get("sweep") if isinstance(old_manifest.get("sweep"), dict) else {}
+    now = plan.spec.params()
+    changed = [f"{k} {_short(was.get(k))} -> {_short(now.get(k))}" for k in sorted(set(was) | set(now))
+               if was.get(k) != now.get(k)]
+    if changed:
+        return "changed: " + ", ".join(changed)
+    if old_manifest.get("model_data_hash") not in (None, fingerprint("data")):
+        return "changed: the model's data files (cost table, machine constants, revisions or padloads)"
+    return "changed: the runs' configurations (the scenario file, or data it names)"
+
+
 def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, runner, progress,
                 plot_files, announce, warn, t0):
     mpath, jpath = os.path.join(out_dir, MANIFEST), os.path.join(out_dir, JOURNAL)
@@ -423,8 +497,8 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, runn
         old = _load_manifest(mpath)
         if old.get("config_hash") != plan.config_hash:
             raise InputError(f"the sweep configuration changed since {out_dir} was started "
-                             f"({old.get('config_hash', '?')[:19]} != {plan.config_hash[:19]}); "
-                             "refusing to resume")
+                             f"({config_changes(old, plan)}; config {str(old.get('config_hash', '?'))[:19]} "
+                             f"!= {plan.config_hash[:19]}); refusing to resume")
         if warn and old.get("model_code_hash") not in (None, fingerprint("code")):
             warn(f"the emulator's code changed since {out_dir} was started: runs done before and "
                  "after this resume may differ")

@@ -74,7 +74,7 @@ def test_levels_without_lateness_tests_are_skipped_for_sustained():
     assert th["first_omission"] == {"first": 10.0, "sustained": 10.0}
     assert th["lockout"] == {"first": 20.0, "sustained": 40.0}
     text = regime.render(regime.regime(rows))
-    assert "no P66 lateness test at all at: 50-60 % TLOSS" in text
+    assert "no P66 pass ran at: 50-60 % TLOSS" in text
     assert "lock-out:        20 % TLOSS (intermittent; sustained from 40 %)" in text
 
 
