@@ -54,7 +54,8 @@ def _scenario_args(p, tloss_help="TLOSS in percent of processor time stolen (def
                    help="program revision (see `tloss programs`; default: the scenario's)")
     if tloss_help:
         p.add_argument("--tloss", metavar="PERCENT", type=_percent, help=tloss_help)
-        p.add_argument("--seed", metavar="N", type=_int, help="random seed (default: the scenario's)")
+        p.add_argument("--seed", metavar="N", type=_int,
+                       help="random seed: it changes only the landing-radar noise (default: the scenario's)")
     p.add_argument("--job-cost-scale", metavar="X", type=_percent, dest="job_cost_scale",
                    help="multiply every job cost of the cost table by X, for sensitivity studies "
                         "(default: the scenario's, normally 1)")
@@ -688,8 +689,10 @@ def build_parser() -> Parser:
     p = Parser(prog="tloss", formatter_class=Formatter,
                description="Apollo LM Guidance Computer emulator: time loss (TLOSS) studies of P66.",
                epilog="examples:\n  tloss run --json\n  tloss sweep\n"
-                      "  tloss timeline --tloss 20 --from 30 --to 40\n"
-                      "  tloss timeline --format perfetto -o p66.json\n\n"
+                      "  tloss timeline --tloss 20 --from 20 --to 24\n"
+                      "  tloss timeline --format perfetto -o p66.json\n"
+                      "  tloss scenarios --show hover-lr-bypassed\n\n"
+                      "A FILE argument of - is stdout (an input TRACE of - is stdin).\n"
                       "Exit status: 0 success, 1 failure (e.g. failed sweep runs), 2 bad input.")
     p.add_argument("--version", action="version", version=f"tloss {_version()}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
@@ -709,11 +712,17 @@ def _add_run(sub) -> None:
                        epilog="examples:\n  tloss run\n  tloss run --tloss 25 --json\n"
                               "  tloss run --scenario hover-lr-bypassed --program EARLY-AUTO-P66 --seed 3\n"
                               "  tloss run --tloss 30 --trace run.jsonl  (trace file; .csv .json .vcd .html .txt "
-                              "give that timeline format)")
+                              "give that timeline format)\n"
+                              "  tloss run --tloss 30 --trace - 2>/dev/null | tloss check -  (- is stdout: the "
+                              "summary then goes to stderr)\n"
+                              "  tloss run --scenario hover-lr-bypassed --set initial.h_m=60 --set scenario.duration_s=60\n\n"
+                              "The seed changes only the landing-radar noise.")
     _scenario_args(r)
     add_set_option(r)
     r.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
-    r.add_argument("--trace", metavar="FILE", help="also write the detailed event trace to FILE")
+    r.add_argument("--trace", metavar="FILE",
+                   help="also write the detailed event trace to FILE (- is stdout; the summary then goes "
+                        "to stderr)")
     r.set_defaults(func=cmd_run)
     add_run_check_option(r)
 
@@ -725,11 +734,16 @@ def _add_sweep(sub) -> None:
                                    "output directory (manifest.json, journal.jsonl, results.parquet,\n"
                                    "results.csv, regime.json, regime.png/svg); print the regime table.",
                        epilog="examples:\n  tloss sweep                       (0:60:1 on the default scenario)\n"
-                              "  tloss sweep --tloss 0:40:0.5 --seeds 4 --jobs 2 --out s1\n"
+                              "  tloss sweep --tloss 0:40:2 --seeds 4 --jobs 2 --out s1\n"
                               "  tloss sweep --tloss 5,10,20 --executor serial\n"
                               "  tloss sweep --out s1 --resume     (finish an interrupted sweep)\n"
-                              "  tloss sweep --executor dask --scheduler tcp://host:8786\n"
-                              "  tloss sweep --plot regime          (writes regime.png and regime.svg)")
+                              "  tloss sweep --tloss 0:20:10 --executor dask --jobs 2   (a local Dask cluster; "
+                              "--scheduler tcp://HOST:8786 uses a running one)\n"
+                              "  tloss sweep --tloss 0:30:5 --plot regime          (also writes regime.png and "
+                              "regime.svg here)\n"
+                              "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=60 --tloss 0:40:10\n\n"
+                              "A sweep replaces the scenario's TLOSS model by each constant of --tloss (a note\n"
+                              "says so when the scenario has a profile, sources or bursts).")
     _scenario_args(s, tloss_help=None)
     add_set_option(s)
     s.add_argument("--tloss", metavar="GRID",
@@ -759,22 +773,29 @@ def _add_timeline(sub) -> None:
     t = sub.add_parser("timeline", help="render one run's timeline (text, perfetto, vcd, csv, html)",
                        formatter_class=Formatter,
                        description="Run one scenario with the detailed trace and render the interval.",
-                       epilog="examples:\n  tloss timeline --tloss 20 --from 30 --to 34\n"
+                       epilog="examples:\n  tloss timeline --tloss 20 --from 20 --to 24\n"
+                              "  tloss timeline --scenario hover-lr-bypassed --tloss 30 --from 60 --to 64\n"
                               "  tloss timeline --format perfetto -o p66.json   (open in ui.perfetto.dev)\n"
                               "  tloss timeline --format vcd -o p66.vcd          (open in GTKWave)\n"
                               "  tloss timeline --format csv > trace.csv\n"
                               "  tloss timeline --format html -o p66.html --tloss 30\n"
-                              "  tloss run --tloss 30 --trace t.jsonl && tloss timeline --input t.jsonl")
+                              "  tloss run --tloss 30 --trace t.jsonl && tloss timeline --input t.jsonl\n"
+                              "  tloss run --tloss 30 --trace - 2>/dev/null | tloss timeline --input - --from 10 --to 12\n\n"
+                              "The default run ends 2 s after touchdown (about 30 s): a later --from needs a\n"
+                              "longer scenario (hover-lr-bypassed) or --set scenario.duration_s=... with a\n"
+                              "higher start (--set initial.h_m=...).")
     _scenario_args(t)
     add_set_option(t)
     t.add_argument("--from", dest="t_from", metavar="S", type=_seconds, help="start of the interval (s)")
     t.add_argument("--to", dest="t_to", metavar="S", type=_seconds, help="end of the interval (s)")
     t.add_argument("--format", choices=("text", "perfetto", "vcd", "csv", "html"),
                    help="output format (default: from the -o extension, else text)")
-    t.add_argument("-o", "--output", metavar="FILE", help="write to FILE (atomically) instead of stdout")
+    t.add_argument("-o", "--output", metavar="FILE",
+                   help="write to FILE (atomically) instead of stdout (- is stdout); without --format the "
+                        "extension names the format: .txt .json .vcd .csv .html")
     t.add_argument("--input", metavar="TRACE",
-                   help="render a recorded trace (tloss run --trace FILE: .jsonl trace file or .csv) "
-                        "instead of running a scenario")
+                   help="render a recorded trace (tloss run --trace FILE: .jsonl trace file or .csv; "
+                        "- reads stdin) instead of running a scenario")
     t.set_defaults(func=cmd_timeline)
 
 
