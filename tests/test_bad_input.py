@@ -101,7 +101,7 @@ CASES = [
     ("run --trace onto a directory", ["run", "--trace", "adir.toml"], "cannot write", []),
     ("run --trace .html under a file", ["run", "--trace", "afile/t.html"], "cannot write", ["afile/t.html"]),
     ("timeline -o under a file", ["timeline", "-o", "afile/t.txt"], "cannot write", ["afile/t.txt"]),
-    ("timeline -o onto a directory", ["timeline", "-o", "adir.toml"], "cannot write", []),
+    ("timeline -o onto a directory", ["timeline", "--format", "text", "-o", "adir.toml"], "cannot write", []),
     ("timeline --input truncated", ["timeline", "--input", "truncated.jsonl"], "truncated", []),
     ("sweep --out under a file", ["sweep", "--tloss", "1", "--executor", "serial", "--out", "afile/sw"],
      "output directory", ["afile/sw"]),
@@ -118,11 +118,14 @@ CASES = [
     # each resume case has its own copy of the finished sweep: the cases run concurrently and a sweep
     # directory admits one sweep at a time (its lock would otherwise answer first)
     ("resume, TLOSS grid changed", ["sweep", "--tloss", "0,20", "--executor", "serial", "--out", "sw1",
-                                    "--resume"], "configuration changed", []),
+                                    "--resume"], "(changed: tloss_grid 0,10 -> 0,20;", []),
     ("resume, seeds changed", ["sweep", "--tloss", "0,10", "--seeds", "2", "--executor", "serial",
-                               "--out", "sw2", "--resume"], "configuration changed", []),
+                               "--out", "sw2", "--resume"], "changed: seeds 1 -> 2;", []),
     ("resume, program changed", ["sweep", "--tloss", "0,10", "--program", "EARLY-AUTO-P66",
-                                 "--executor", "serial", "--out", "sw3", "--resume"], "configuration changed", []),
+                                 "--executor", "serial", "--out", "sw3", "--resume"],
+     "changed: program (the scenario's) -> EARLY-AUTO-P66;", []),
+    ("resume, --set added", ["sweep", "--tloss", "0,10", "--set", "initial.h_m=30", "--executor", "serial",
+                             "--out", "sw4", "--resume"], 'changed: sets (the scenario\'s) -> [["initial.h_m", 30]]', []),
     ("resume, unreadable manifest", ["sweep", "--tloss", "1", "--executor", "serial", "--out", "badsw",
                                      "--resume"], "manifest", []),
     ("check truncated trace", ["check", "truncated.jsonl"], "truncated", []),
@@ -130,17 +133,53 @@ CASES = [
     ("check missing trace", ["check", "nothere.jsonl"], "cannot read", []),
     ("check a TOML file", ["check", "top_key.toml"], "not an lgc-tloss trace", []),
     ("check a trace without detail", ["check", "summary_only.jsonl"], "no detail records", []),
-    ("check a trace of an unknown program", ["check", "badprog.jsonl"], "unknown program", []),
+    ("check a trace with a malformed checker header", ["check", "badprog.jsonl"], "malformed checker section", []),
     ("check a directory", ["check", "adir.toml"], "cannot read", []),
     ("unknown command", ["fly"], "invalid choice", []),
+    # issue 12: the defects of a first hour
+    ("timeline --from 1e308", ["timeline", "--from", "1e308"], "beyond any run", []),
+    ("timeline --to 1e308", ["timeline", "--to", "1e308"], "beyond any run", []),
+    ("timeline --from after the run", ["timeline", "--from", "60", "--to", "70"], "scenario.duration_s", []),
+    ("timeline -o out.png", ["timeline", "-o", "out.png"], "cannot tell the format", ["out.png"]),
+    ("timeline -o without extension", ["timeline", "-o", "timeline-out"], "cannot tell the format",
+     ["timeline-out"]),
+    ("timeline --input - not a trace", ["timeline", "--input", "-"], "stdin", []),
+    ("check - not a trace", ["check", "-"], "stdin: line 1", []),
+    ("sweep --plot in a missing directory", ["sweep", "--tloss", "0:60:1", "--out", "g8", "--plot",
+                                             "nodir/x.png"], "no directory", ["g8"]),
+    ("sweep --plot under a file", ["sweep", "--tloss", "0:60:1", "--out", "g9", "--plot", "afile/x.png"],
+     "cannot write", ["g9"]),
+    ("sweep --plot -", ["sweep", "--tloss", "1", "--out", "g10", "--plot", "-"], "not stdout", ["g10"]),
+    ("sweep --out -", ["sweep", "--tloss", "1", "--out", "-"], "not stdout", ["-"]),
+    ("sweep --resume of nothing", ["sweep", "--tloss", "1", "--out", "nosuch", "--resume"], "no sweep to finish",
+     ["nosuch"]),
+    ("sweep --resume without --out", ["sweep", "--resume"], "--resume needs --out", []),
+    ("sweep, Dask scheduler unreachable", ["sweep", "--tloss", "1", "--executor", "dask", "--scheduler",
+                                           "tcp://127.0.0.1:9", "--out", "dk"], "cannot reach", ["dk"]),
+    ("--set without =", ["run", "--set", "initial.h_m"], "KEY=VALUE", []),
+    ("--set unknown table", ["run", "--set", "bogus.x=1"], "unknown table 'bogus'", []),
+    ("--set a table itself", ["run", "--set", "initial=3"], "name a key", []),
+    ("--set unknown key", ["run", "--set", "initial.wings=2"], "unknown key 'wings'", []),
+    ("--set out of range", ["run", "--set", "initial.h_m=-3"], "initial.h_m", []),
+    ("--set not a number", ["run", "--set", "scenario.duration_s=soon"], "duration_s must be a number", []),
+    ("--set a TLOSS model, checked as in a file", ["run", "--set", "tloss.bursts.mct=8"],
+     "tloss.bursts period_ms", []),
+    ("--set on a sweep", ["sweep", "--tloss", "1", "--set", "scenario.duration_s=nan", "--out", "g11"],
+     "duration_s", ["g11"]),
+    ("--set on a timeline", ["timeline", "--set", "tloss.percent=100"], "tloss.percent", []),
+    ("--set with --input", ["timeline", "--input", "good.jsonl", "--set", "initial.h_m=3"], "--input", []),
+    ("scenarios --show unknown", ["scenarios", "--show", "nope"], "unknown scenario", []),
 ]
 
+STDIN = {"timeline --input - not a trace": "not a trace\n", "check - not a trace": "{}\n"}
+"""Cases that read stdin: what they get (the others get nothing: stdin is /dev/null)."""
 
-def _cli(argv, cwd):
+
+def _cli(argv, cwd, stdin=""):
     env = {k: v for k, v in os.environ.items() if k != "TLOSS_DEBUG"}
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
     return subprocess.run([sys.executable, "-m", "tloss.cli", *argv], cwd=cwd, capture_output=True,
-                          text=True, env=env, timeout=120)
+                          text=True, env=env, timeout=120, input=stdin)
 
 
 def _snapshot(d: Path) -> dict:
@@ -163,7 +202,9 @@ def results(tmp_path_factory):
     (d / "truncated.jsonl").write_text("".join(lines[:-1]))                 # no end line
     (d / "cut.jsonl").write_text("".join(lines[:len(lines) // 2]) + lines[len(lines) // 2][:7])
     head = json.loads(lines[0])
-    head["program"] = "LUMINARY99"
+    good_head = dict(head)
+    # the checker reads the revision's promises from the header (tloss.check): break one of them
+    head["checker"] = dict(head["checker"], machine={"pools": {}})
     (d / "badprog.jsonl").write_text(json.dumps(head) + "\n" + "".join(lines[1:]))
     # a summary-only trace file (recorded without detail)
     from executive.trace import Trace
@@ -172,18 +213,19 @@ def results(tmp_path_factory):
 
     tr = Trace(detail=False)
     runner.run(runner.build_config(duration_s=10.0), tr)
-    write_trace(tr.records, d / "summary_only.jsonl", header={"program": "LM131R1"})
+    write_trace(tr.records, d / "summary_only.jsonl", header={k: v for k, v in good_head.items()
+                                                             if k != "lgc_tloss_trace"})
     # a finished sweep to resume against a changed configuration
     r = _cli(["sweep", "--tloss", "0,10", "--executor", "serial", "--out", "sw"], d)
     assert r.returncode == 0, r.stderr
     import shutil
-    for k in (1, 2, 3):
+    for k in (1, 2, 3, 4):
         shutil.copytree(d / "sw", d / f"sw{k}")
     (d / "badsw").mkdir()
     (d / "badsw" / "manifest.json").write_text("{not json\n")
     before = _snapshot(d)
     with ThreadPoolExecutor(max_workers=4) as ex:
-        out = dict(zip([c[0] for c in CASES], ex.map(lambda c: _cli(c[1], d), CASES)))
+        out = dict(zip([c[0] for c in CASES], ex.map(lambda c: _cli(c[1], d, STDIN.get(c[0], "")), CASES)))
     return d, before, out
 
 

@@ -462,6 +462,8 @@ def _lock(out_dir: str) -> int:
 
 
 def _short(v, n: int = 40) -> str:
+    if v is None:
+        return "(the scenario's)"
     if isinstance(v, list) and v and all(isinstance(x, str) for x in v):
         text = ",".join(v)
     else:
