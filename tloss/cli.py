@@ -248,7 +248,7 @@ def human_summary(s: dict, lateness_test: bool | None = None) -> str:
     lat = p66.get("lateness_s") or {}
     model = g("tloss_model")
     tl = tloss_words(model) if model is not None else f"TLOSS {_g(g('tloss_percent'))} %"
-    lines = [f"{g('scenario')} / {g('program')}, {tl}, seed {g('seed')}: {_g(g('sim_end_s'))} s simulated"]
+    lines = [f"{g('scenario')} / {g('program')}, {tl}, seed {g('seed')}: {_num(g('sim_end_s'), 1, strip=True)} s simulated"]
     passes = p66.get("servicer_passes") or 0
     if not passes:
         lines.append("P66: no pass ran")
@@ -275,7 +275,7 @@ def human_summary(s: dict, lateness_test: bool | None = None) -> str:
     else:
         end = g("end_state")
         if end:
-            lines.append(f"touchdown: none before the end of the run; at {_num(end.get('t_s'), 1)} s the LM was at "
+            lines.append(f"touchdown: none before the end of the run; at {_num(end.get('t_s'), 1, strip=True)} s the LM was at "
                          f"{_num(end.get('h_m'), 1)} m, vz {_num(end.get('vz_mps'))} m/s, "
                          f"vh {_num(end.get('vh_mps'))} m/s")
         else:

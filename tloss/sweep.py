@@ -569,7 +569,7 @@ def finish(plan, out_dir, entries, manifest, *, ran, skipped, wall, executor, jo
     from . import plot
     title = f"{plan.runs[0].get('scenario') or plan.spec.scenario} / {plan.runs[0].get('program') or plan.spec.program}"
     plot.plot_regime(reg, [os.path.join(out_dir, "regime.png"), os.path.join(out_dir, "regime.svg"),
-                           *plot_files], title=title)
+                           *plot_files], title=title, rows=rows)
     n_ok = sum(1 for r in rows if r["status"] == "ok")
     ran_wall = sum(float(e.get("wall_s") or 0) for e in entries)
     ran_cpu = sum(float(e.get("cpu_s") or 0) for e in entries)
