@@ -139,7 +139,7 @@ CASES = [
     # issue 12: the defects of a first hour
     ("timeline --from 1e308", ["timeline", "--from", "1e308"], "beyond any run", []),
     ("timeline --to 1e308", ["timeline", "--to", "1e308"], "beyond any run", []),
-    ("timeline --from after the run", ["timeline", "--from", "60", "--to", "70"], "scenario.duration_s", []),
+    ("timeline --from after the run", ["timeline", "--from", "60", "--to", "70"], "hover-lr-bypassed", []),
     ("timeline -o out.png", ["timeline", "-o", "out.png"], "cannot tell the format", ["out.png"]),
     ("timeline -o without extension", ["timeline", "-o", "timeline-out"], "cannot tell the format",
      ["timeline-out"]),

@@ -649,8 +649,10 @@ def cmd_timeline(args) -> int:
     t_to = None if args.t_to is None else seconds_to_ticks(args.t_to)
     end = max((r[0] for r in records), default=0)
     if t_from is not None and t_from >= end:
-        raise InputError(f"--from {args.t_from:g} s is not before the end of the trace ({end / TICKS_PER_SECOND:g} s); "
-                         "a longer run needs --set scenario.duration_s=SECONDS")
+        hint = ("" if args.input else "; a run ends 2 s after touchdown or at its duration_s: try a longer "
+                "scenario (hover-lr-bypassed) or --set initial.h_m=... --set scenario.duration_s=...")
+        raise InputError(f"--from {args.t_from:g} s is not before the end of the trace "
+                         f"({end / TICKS_PER_SECOND:.1f} s){hint}")
     text = timeline.render(fmt, records, t_from, t_to, meta=meta)
     if args.output and args.output != "-":
         _write_output(args.output, text)
