@@ -158,7 +158,7 @@ def test_unreachable_scheduler_writes_nothing(tmp_path):
     with pytest.raises(InputError, match="cannot reach the Dask scheduler"):
         sweep.run_sweep(plan(grid="0"), str(d), executor="dask", scheduler=f"tcp://127.0.0.1:{port}",
                         runner=RUNNER)
-    assert [f for f in os.listdir(d) if f != ".lock"] == []
+    assert not d.exists()             # not even a folder holding only the lock (issue 12)
 
 
 def test_model_data_change_changes_the_hash(monkeypatch, tmp_path):
