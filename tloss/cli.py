@@ -170,21 +170,6 @@ def _check_dir(path: str) -> None:
 
 # --- tloss run -----------------------------------------------------------------------------------
 
-ALARM_WORDS = {
-    "01466": "a P66 pass omitted (2LATE466 lateness test failed) with CNTTHROT <= 0, i.e. fewer than TOOFEW "
-             "throttlings since the last omission",
-    "31201": "1201 in its BAILOUT form: no VAC area free (FINDVAC); a software restart",
-    "31202": "1202 in its BAILOUT form: no core set free (NOVAC/FINDVAC); a software restart",
-    "31203": "BAILOUT 31203: the waitlist is full (no room for another task); a software restart",
-    "32000": "BAILOUT 32000: T5RUPT found the previous DAP pass still running (DAP overrun); a software "
-             "restart",
-    "21204": "POODOO 21204: a waitlist call with a delay <= 0",
-}
-"""What each alarm code the emulator raises means (human output and README glossary).  LM131R1's
-EXECUTIVE calls BAILOUT1 with OCT 31201 / 31202 (machine.toml no_vac / no_coreset), where Luminary
-099 (Apollo 11) had OCT 1201 / 1202: the same alarms."""
-
-
 def _num(x, digits: int = 2, strip: bool = False) -> str:
     """A float rounded for people to `digits` decimals (`strip`: without trailing zeros); '?' for None."""
     if x is None:
@@ -222,6 +207,8 @@ def tloss_words(model) -> str:
 
 
 def _alarm_line(alarms: list) -> list[str]:
+    from .results import ALARM_WORDS
+
     if not alarms:
         return ["alarms: none"]
     by: dict[str, list] = {}

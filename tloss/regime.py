@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections import Counter
 
-from .results import touchdown_criteria_text, touchdown_exceeded
+from .results import ALARM_WORDS, touchdown_criteria_text, touchdown_exceeded
 
 
 def _f(x):
@@ -155,6 +155,10 @@ def render(reg: dict, title: str = "") -> str:
     lines.append("the program has one; omitted: passes that failed it; rate = omitted / passes")
     lines.append(f"touchdown {touchdown_criteria_text()}")
     lines.append("(hard:vh names the criteria a hard touchdown broke; |vz| m/s: the largest at the level)")
+    codes = sorted({c for l in lv for c in l["other_alarms"]} | ({"01466"} if any(l["alarm_01466"] for l in lv) else set()))
+    for c in codes:
+        if c in ALARM_WORDS:
+            lines.append(f"{c}: {ALARM_WORDS[c]}")
     none = [l["tloss_percent"] for l in lv if l["passes"] == 0 and l["runs"] > l["failed"]]
     if none:
         lines.append(f"no P66 pass ran at: {_ranges(none, [l['tloss_percent'] for l in lv])} % TLOSS "

@@ -30,6 +30,19 @@ SOFT_VZ_MPS = 3.048
 SOFT_VH_MPS = 1.2192
 SOFT_TILT_DEG = 12.0
 
+ALARM_WORDS = {
+    "01466": "a lateness omission with CNTTHROT <= 0: fewer than TOOFEW throttlings since the last one",
+    "31201": "1201 in its BAILOUT form: no VAC area free (FINDVAC); a software restart",
+    "31202": "1202 in its BAILOUT form: no core set free (NOVAC/FINDVAC); a software restart",
+    "31203": "BAILOUT 31203: the waitlist is full (no room for another task); a software restart",
+    "32000": "BAILOUT 32000: T5RUPT found the last DAP pass still running (DAP overrun); a restart",
+    "21204": "POODOO 21204: a waitlist call with a delay <= 0",
+}
+"""What each alarm code the emulator raises means (human output and README glossary).  LM131R1's
+EXECUTIVE calls BAILOUT1 with OCT 31201 / 31202 (machine.toml no_vac / no_coreset), where Luminary
+099 (Apollo 11) had OCT 1201 / 1202: the same alarms."""
+
+
 LEAD = [("run_id", "string"), ("replicate", "int64"), ("status", "string"), ("error", "string")]
 KNOWN = [
     ("program", "string"), ("scenario", "string"), ("tloss_percent", "float64"), ("seed", "int64"),

@@ -128,7 +128,7 @@ def test_sweep_default_grid(capsys, fake, tmp_path, monkeypatch):
     (d,) = [p for p in os.listdir(tmp_path) if p.startswith("tloss-sweep-")]
     m = json.load(open(tmp_path / d / "manifest.json"))
     assert m["sweep"]["tloss_grid"] == [str(i) for i in range(61)] and m["status"] == "complete"
-    assert len(out.splitlines()) == 61 + 2 + 1 + 1 + 4 + 3     # + the 4 legend lines
+    assert len(out.splitlines()) == 61 + 2 + 1 + 1 + 4 + 2 + 3   # + the legend: 4 lines and the 2 alarm codes
 
 
 def test_progress_bar_goes_to_stderr_only(capsys):

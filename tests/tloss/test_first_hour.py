@@ -87,7 +87,10 @@ def test_alarm_codes_are_explained_and_grouped():
     text = cli.human_summary(summary(alarms=alarms))
     assert "31201 x2, first at 115.8 s" in text and "32000 at 141.9 s" in text
     assert "31201: 1201 in its BAILOUT form" in text and "32000: BAILOUT 32000" in text
-    assert "01466: a P66 pass omitted" in text
+    assert "01466: a lateness omission with CNTTHROT <= 0" in text
+    from tloss.results import ALARM_WORDS
+
+    assert all(len(f"{c}: {w}") <= 100 for c, w in ALARM_WORDS.items())
     assert "89.734601" not in text
 
 
