@@ -3,7 +3,10 @@
 Conventions: results go to stdout and nothing else does (progress and notes go to stderr, the
 progress bar only when stderr is a terminal); every error is one line on stderr with exit
 status 2 (bad input) or 1 (a failure of the program itself), never a traceback (set
-TLOSS_DEBUG=1 to see one); every output file is written atomically.
+TLOSS_DEBUG=1 to see one); every output file is written atomically; a FILE of ``-`` is stdout and
+an input TRACE of ``-`` is stdin.  Human output is rounded (``human_summary``); ``--json`` keeps full
+precision.  ``add_set_option(parser)`` gives a sub-command ``--set KEY=VALUE`` (any scenario key,
+validated as the file is), which ``_build_config(args, tloss, seed)`` passes on.
 """
 from __future__ import annotations
 

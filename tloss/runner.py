@@ -2,8 +2,9 @@
 
 API (stable; the sweep, timeline and check commands build on it):
 
-- ``build_config(scenario=None, program=None, tloss=None, seed=None, **overrides) -> dict``:
+- ``build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, **overrides) -> dict``:
   a validated, JSON-serialisable run configuration (raises ``tloss.errors.InputError``).
+  ``sets`` are `--set KEY=VALUE` pairs applied to the raw scenario first (tloss.scenario.apply_sets);
   ``tloss`` is a constant percentage that replaces the scenario's TLOSS model; overrides may set
   ``duration_s``, ``job_cost_scale``, ``lrbypass``, ``tloss_model`` (a [tloss] table), ``padload``
   or ``p64`` (a dict of [p64] keys, e.g. ``{"config": "A"}``: updates or adds the scenario's [p64]).

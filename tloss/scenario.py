@@ -1,6 +1,8 @@
 """Scenarios: TOML files naming the program revision, the initial LM state, padload overrides, the crew
 event script, the TLOSS model and the duration.  Loading validates everything and raises
-``tloss.errors.InputError`` with one line naming the problem.
+``tloss.errors.InputError`` with one line naming the problem.  ``template(name)`` (`tloss scenarios
+--show NAME`) prints a built-in scenario with every key and its meaning (``FIELDS``);
+``parse_set`` / ``apply_sets`` are `--set KEY=VALUE`, applied to the raw file before ``validate``.
 
 Format (every table optional except [scenario]):
 
