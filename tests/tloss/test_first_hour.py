@@ -261,3 +261,14 @@ def test_a_sweep_that_fails_before_writing_leaves_no_folder(tmp_path, monkeypatc
     with pytest.raises(InputError):
         sweep.run_sweep(p, str(tmp_path / "mine"), executor="dask", runner="fake_runner:run")
     assert (tmp_path / "mine").is_dir() and os.listdir(tmp_path / "mine") == []
+
+
+def test_sweep_says_its_constants_replace_a_profile(capsys, tmp_path):
+    rc, out, err = run_cli(capsys, "sweep", "--scenario", "tloss-ramp", "--tloss", "0,10", "--executor", "serial",
+                           "--set", "scenario.duration_s=2", "--out", str(tmp_path / "s"))
+    assert rc == 0, err
+    assert "note: every run of the sweep has a constant TLOSS from --tloss, in place of the scenario's own " \
+           "TLOSS model (TLOSS profile 0 % -> 60 %" in err
+    rc, out, err = run_cli(capsys, "timeline", "--scenario", "tloss-ramp", "--tloss", "10",
+                           "--set", "scenario.duration_s=2", "--from", "0.5", "--to", "1")
+    assert rc == 0 and "note: --tloss 10 replaces the scenario's own TLOSS model" in err
