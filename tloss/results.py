@@ -30,6 +30,19 @@ SOFT_VZ_MPS = 3.048
 SOFT_VH_MPS = 1.2192
 SOFT_TILT_DEG = 12.0
 
+ALARM_WORDS = {
+    "01466": "a lateness omission with CNTTHROT <= 0: fewer than TOOFEW throttlings since the last one",
+    "31201": "1201 in its BAILOUT form: no VAC area free (FINDVAC); a software restart",
+    "31202": "1202 in its BAILOUT form: no core set free (NOVAC/FINDVAC); a software restart",
+    "31203": "BAILOUT 31203: the waitlist is full (no room for another task); a software restart",
+    "32000": "BAILOUT 32000: T5RUPT found the last DAP pass still running (DAP overrun); a restart",
+    "21204": "POODOO 21204: a waitlist call with a delay <= 0",
+}
+"""What each alarm code the emulator raises means (human output and README glossary).  LM131R1's
+EXECUTIVE calls BAILOUT1 with OCT 31201 / 31202 (machine.toml no_vac / no_coreset), where Luminary
+099 (Apollo 11) had OCT 1201 / 1202: the same alarms."""
+
+
 LEAD = [("run_id", "string"), ("replicate", "int64"), ("status", "string"), ("error", "string")]
 KNOWN = [
     ("program", "string"), ("scenario", "string"), ("tloss_percent", "float64"), ("seed", "int64"),
@@ -48,18 +61,38 @@ COLUMNS = [c for c, _ in LEAD + KNOWN]
 TYPES = dict(LEAD + KNOWN)
 
 
+TOUCHDOWN_CRITERIA = (("vz_mps", "|vz|", SOFT_VZ_MPS, "m/s"), ("vh_mps", "|vh|", SOFT_VH_MPS, "m/s"),
+                      ("tilt_deg", "tilt", SOFT_TILT_DEG, "deg"))
+"""The one statement of the soft-touchdown test: (summary key, word, limit, unit); every output that
+calls a touchdown soft or hard (run summary, regime table, results rows, README) uses it."""
+
+
+def touchdown_criteria_text() -> str:
+    """The soft-touchdown criteria in words: 'soft: |vz| <= 3.05 m/s, |vh| <= 1.22 m/s, tilt <= 12 deg
+    at touchdown; else hard'."""
+    parts = [f"{word} <= {limit:.3g} {unit}" for _, word, limit, unit in TOUCHDOWN_CRITERIA]
+    return f"soft: {', '.join(parts)} at touchdown; else hard"
+
+
+def touchdown_exceeded(td) -> list[str]:
+    """The criteria a touchdown breaks, as words ('|vz|', '|vh|', 'tilt'); [] for a soft one."""
+    out = []
+    for key, word, limit, _ in TOUCHDOWN_CRITERIA:
+        try:
+            v = abs(float(td.get(key) or 0.0))
+        except (TypeError, ValueError):
+            out.append(word)
+            continue
+        if not v <= limit:
+            out.append(word)
+    return out
+
+
 def touchdown_outcome(td) -> str:
-    """'none' (no touchdown in the run), 'soft' (inside the envelope above) or 'hard'."""
+    """'none' (no touchdown in the run), 'soft' (inside every criterion of TOUCHDOWN_CRITERIA) or 'hard'."""
     if not td:
         return "none"
-    try:
-        vz = abs(float(td.get("vz_mps") or 0.0))
-        vh = abs(float(td.get("vh_mps") or 0.0))
-        tilt = abs(float(td.get("tilt_deg") or 0.0))
-    except (TypeError, ValueError):
-        return "hard"
-    ok = vz <= SOFT_VZ_MPS and vh <= SOFT_VH_MPS and tilt <= SOFT_TILT_DEG
-    return "soft" if ok else "hard"
+    return "hard" if touchdown_exceeded(td) else "soft"
 
 
 def _flat(d: dict, prefix: str, out: dict) -> None:
