@@ -272,3 +272,21 @@ def test_sweep_says_its_constants_replace_a_profile(capsys, tmp_path):
     rc, out, err = run_cli(capsys, "timeline", "--scenario", "tloss-ramp", "--tloss", "10",
                            "--set", "scenario.duration_s=2", "--from", "0.5", "--to", "1")
     assert rc == 0 and "note: --tloss 10 replaces the scenario's own TLOSS model" in err
+
+
+def test_timeline_title_names_a_profile_by_its_points_not_only_its_peak(tmp_path):
+    """tloss-ramp's TLOSS climbs from 0 to 60 % over 150 s: at 40 s the title must not say 'TLOSS 60 %'
+    as if it were constant."""
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "tloss.cli", "timeline", "--scenario", "tloss-ramp",
+                          "--from", "40", "--to", "41", "--format", "text"],
+                         capture_output=True, text=True, cwd=tmp_path, check=True).stdout
+    title = out.splitlines()[0]
+    assert title == "tloss-ramp / LM131R1, TLOSS profile 0 % -> 60 % over 0-150 s (peak 60 %)"
+    html = tmp_path / "t.html"
+    subprocess.run([sys.executable, "-m", "tloss.cli", "timeline", "--scenario", "tloss-ramp",
+                    "--from", "40", "--to", "41", "-o", str(html)], capture_output=True, text=True,
+                   cwd=tmp_path, check=True)
+    assert "TLOSS profile 0 % -&gt; 60 %" in html.read_text() or "TLOSS profile 0 % -> 60 %" in html.read_text()

@@ -27,7 +27,9 @@ def render(fmt: str, records, t_from: int | None = None, t_to: int | None = None
     tl = model.build(records, t_from, t_to, tloss=tloss or tloss_description(meta))
     if fmt == "text":
         title = " / ".join(str(meta[k]) for k in ("scenario", "program") if meta and meta.get(k))
-        if meta and meta.get("tloss_percent") is not None:
+        if meta and meta.get("tloss_words"):
+            title += f", {meta['tloss_words']}"
+        elif meta and meta.get("tloss_percent") is not None:
             title += f", TLOSS {meta['tloss_percent']} %"
         return text.render(tl, title=title)
     if fmt == "perfetto":

@@ -203,7 +203,9 @@ def render(tl: Timeline, meta: dict | None = None) -> str:
     d = data(tl, meta)
     meta = meta or {}
     title = " / ".join(str(meta[k]) for k in ("scenario", "program") if meta.get(k)) or "LGC timeline"
-    if meta.get("tloss_percent") is not None:
+    if meta.get("tloss_words"):
+        title += f", {meta['tloss_words']}"
+    elif meta.get("tloss_percent") is not None:
         title += f", TLOSS {meta['tloss_percent']} %"
     payload = json.dumps(finite(d), separators=(",", ":"), sort_keys=True, allow_nan=False).replace("</", "<\\/")
     js = JS.replace("%COLORS%", json.dumps(COLORS)).replace("%MARKS%", json.dumps(MARK_COLORS))
