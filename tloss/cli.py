@@ -659,8 +659,10 @@ def cmd_timeline(args) -> int:
         trace = Trace(detail=True)
         summary = _execute(cfg, trace)
         records, meta = trace.records, _meta(summary)
-        meta["tloss_words"] = tloss_words(cfg["tloss"])  # a profile by its points, not only its peak
-        tloss = checker_section(cfg)["tloss"]          # the exact model: bursts are drawn as bursts
+        tloss = None
+        if isinstance(cfg.get("tloss"), dict):          # (a stand-in runner's config has none)
+            meta["tloss_words"] = tloss_words(cfg["tloss"])   # a profile by its points, not only its peak
+            tloss = checker_section(cfg)["tloss"]      # the exact model: bursts are drawn as bursts
     t_from = None if args.t_from is None else seconds_to_ticks(args.t_from)
     t_to = None if args.t_to is None else seconds_to_ticks(args.t_to)
     end = max((r[0] for r in records), default=0)
