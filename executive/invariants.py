@@ -405,7 +405,10 @@ def most_urgent(records, max_check_gap=None, tloss=None, prio_shift=PRIO_SHIFT, 
     return out
 
 
-_POOL_ALARMS = {"31201": 1, "31202": 0, "31203": 2}
+# the pool each BAILOUT code names (0 core sets, 1 VACs, 2 waitlist tasks), for every alarm table of
+# machine.toml: 31202/31201/31203 and Luminary 099's 01202/01201/01203
+_POOL_ALARMS = {f"{_MACHINE[table][key]:05o}": pool for table in ("alarms", "alarms_4digit")
+                for pool, key in enumerate(("no_coreset", "no_vac", "waitlist_full"))}
 _POOL_NAMES = ("core sets", "VACs", "waitlist tasks")
 
 

@@ -25,7 +25,7 @@ def lunland(m, job, fp):
     """LUNLAND (LLGE p.794): PHASCHNG 00035, PHASCHNG 05023/20000, then GUILDENSTERN."""
     yield m.w("jobs", "LUNLAND_TO_P66")       # includes both PHASCHNGs and the GUILDENSTERN tests
     m.set_phase(5, phase_5_3())
-    m.set_phase(3, phase_3_guidance())
+    m.set_phase(3, phase_3_guidance(fp.feat["guidance_restart_prio"]))
     yield from guildenstern(m, job, fp)
 
 

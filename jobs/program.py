@@ -10,8 +10,10 @@ The machine never sees guidance; guidance never sees priorities.
 from __future__ import annotations
 
 import revisions
+from executive.data_tables import machine_constants
 from tasks import crew, dap, periodic, r10r11, readaccs, rodtask
 from tasks.flashing import FlashingDisplay
+from tasks.pinball import Pinball
 from tasks.phases import phase_2_21, phase_3_guidance, phase_5_3, phase_5_4, phase_5_servicer
 
 from . import displays, p66, radar, servicer
@@ -50,6 +52,9 @@ class FlightProgram:
         self.lrbypass = lrbypass
         self.flundisp = flundisp
         self.flashing = FlashingDisplay()   # the job asleep on a flashing display, the crew's PROCEED
+        self.pinball = Pinball()            # DSPLOCK, the monitor bits, the NVSUBUSY sleeper (V16N68)
+        self.verb_buffer = ""               # the keys of the verb being keyed (CHARIN)
+        m.codes = machine_constants()[self.feat["alarm_table"]]   # the revision's BAILOUT codes
         self.pipctr = -1               # R10,R11 pass counter (PIPCTR); -1: chain not running
         self.t5adr = "PAXIS"           # T5ADR: 'PAXIS' or 'DAPIDLER'
         self.dap_wanted = True         # CHEKBITS would start the DAP (PGNCS, IMU good)
@@ -68,5 +73,7 @@ class FlightProgram:
         a rebuilt group 2 continues the R10,R11 chain where it was (M15)."""
         self.e.RODFLAG = False
         self.flashing.forget()
+        self.pinball.restart()         # STARTSB2: DSPLOCK, MONSAVE/MONSAVE1 (the monitor), DSPLIST cleared
+        self.verb_buffer = ""
         self.t5adr = "DAPIDLER"
         self.vehicle.dap_idle(True)

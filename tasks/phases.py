@@ -33,6 +33,7 @@ def phase_2_21() -> PhaseEntry:
     return PhaseEntry(21, [PhaseItem("task", "R10R11", delay_cs=25)], "A")
 
 
-def phase_3_guidance() -> PhaseEntry:
-    """LUNLAND OCT 05023 / 20000 (type C): restart the guidance job at PRIO20 (M17)."""
-    return PhaseEntry(2, [PhaseItem("job", "GUIDRESTART", prio=0o20, findvac=True)], "C")
+def phase_3_guidance(prio: int = 0o20) -> PhaseEntry:
+    """LUNLAND OCT 05023 / 20000 (type C): restart the guidance job at PRIO20 (M17); Luminary 099's
+    LUNLAND gives OCT 21000, PRIO21 (the manifest's guidance_restart_prio)."""
+    return PhaseEntry(2, [PhaseItem("job", "GUIDRESTART", prio=prio, findvac=True)], "C")

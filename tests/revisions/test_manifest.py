@@ -26,7 +26,8 @@ def _doc() -> dict:
 
 
 def test_names_default_and_get():
-    assert revisions.names() == ["LM131R1", "LUMINARY131", "EARLY-AUTO-P66", "LUMINARY210", "LUMINARY178"]
+    assert revisions.names() == ["LM131R1", "LUMINARY131", "EARLY-AUTO-P66", "LUMINARY210", "LUMINARY178",
+                                "LUMINARY099"]
     assert revisions.DEFAULT == "LM131R1"
     r = revisions.get("LUMINARY178")
     assert r.shares == "LUMINARY210" and r.p64 == "luminary178.toml" and r.features["lr_task"] == "R12READ"
