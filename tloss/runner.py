@@ -36,6 +36,7 @@ from guidance.padload import load_pad
 from guidance.plant.lm import LM
 from jobs.p64 import high_gate
 from jobs.program import FlightProgram, program_names
+from tasks.crew import press_keys
 from tasks.phases import phase_5_4
 
 from .models import tloss_model, tloss_percent_label
@@ -206,6 +207,8 @@ class Run:
                         attitude_hold=crew["attitude_hold"])
         elif a == "extra_jobs":
             _extra_jobs(m, ev["value"], ev["prio"])
+        elif a == "keys":                         # DSKY keys, one KEYRUPT1 each (tasks/crew.py)
+            press_keys(m, fp, ev["value"], ev["interval_s"])
 
     def execute(self) -> dict:
         cfg = self.cfg

@@ -41,6 +41,9 @@ Format (every table optional except [scenario]):
     # action = "extra_jobs" value = 8  prio = 0o10   # a burst of extra NOVAC jobs (load study)
     # action = "lpd_click" value = { az = 1, el = -2 }  # LPD redesignation clicks (P64, COUNT'EM)
     # action = "proceed" also answers the flashing V06N64 in P64 (P64CEED)
+    # action = "keys" value = "V16N68E" | "KEYREL"   # DSKY keys (KEYRUPT1 -> CHARIN), one every
+    #          interval_s = 0.5 (default; estimated: about two keys a second); V16N68E keys the noun-68
+    #          monitor (MONREQ every 1 s, MONDO; NVSUB busy), KEYREL releases the DSKY
 
     [p64]                         # start at high gate in P64 (jobs/p64.py); [initial] is then ignored
     config = "B"                  # Memo 194 configuration A | B | C
@@ -68,7 +71,9 @@ _SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "s
 _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
          "manual_thrust_N"}
 _OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
-_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click"}
+_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click", "keys"}
+_KEYED = ("V16N68E", "KEYREL")          # the keyed sequences the DSKY model knows (jobs/displays.py CHARIN)
+KEY_INTERVAL_S = 0.5                    # estimated: a crew member keys about two keys a second
 _P64 = {"config", "fix", "quant_mode", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
         "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
 
@@ -186,7 +191,7 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
     events = []
     last = -1.0
     for i, ev in enumerate(crew):
-        _keys(ev, {"t_s", "action", "value", "prio", "manual_thrust_N"}, f"crew #{i + 1}")
+        _keys(ev, {"t_s", "action", "value", "prio", "manual_thrust_N", "interval_s"}, f"crew #{i + 1}")
         if "t_s" not in ev or "action" not in ev:
             raise InputError(f"crew event #{i + 1} needs t_s and action")
         t = _num(ev["t_s"], f"crew #{i + 1} t_s", 0)
@@ -218,6 +223,8 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             if not isinstance(v, dict) or not v or set(v) - {"az", "el"} or any(
                     isinstance(x, bool) or not isinstance(x, int) or not -20 <= x <= 20 for x in v.values()):
                 raise InputError(f"crew #{i + 1}: lpd_click value must be {{az = n, el = n}} (integers -20..20)")
+        elif a == "keys":
+            e.update(_crew_keys(ev, i))
         elif a == "extra_jobs":
             if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 20:
                 raise InputError(f"crew #{i + 1}: extra_jobs value must be an integer 1..20")
@@ -236,6 +243,13 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
                              f"(programs with P64 data: {', '.join(with_p64)})")
         out["p64"] = _p64(raw["p64"])
     return out
+
+
+def _crew_keys(ev: dict, i: int) -> dict:
+    """A "keys" crew event: a keyed sequence the DSKY model knows and the spacing of its keys."""
+    if ev.get("value") not in _KEYED:
+        raise InputError(f"crew #{i + 1}: keys value must be one of {', '.join(_KEYED)}")
+    return {"interval_s": _num(ev.get("interval_s", KEY_INTERVAL_S), f"crew #{i + 1} interval_s", 0.05, 10)}
 
 
 def _p64(t) -> dict:
