@@ -30,6 +30,9 @@ Format (every table optional except [scenario]):
     profile = [[0.0, 0.0], [120.0, 60.0]]   #   piecewise linear: [time_s, percent] ...
     sources = [{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]  # counter inputs, 1 MCT per count
     bursts = { mct = 128, period_ms = 10.0, phase_ms = 0.0 }   # discrete blocks
+    rr_cdu = { start_s = 0.0, stop_s = 150.0, scale = 1.0 }     # Apollo 11's rendezvous-radar CDU fault:
+    #   CDUT and CDUS counting at their maximum rate (machine.toml [counters.rr_cdu], 2 x 6,400 counts/s
+    #   = 15 %) times ``scale`` (0..1; 0.867 gives Eyles's 13 %), from start_s to stop_s (default: the end)
 
     [[crew]]                      # the crew's script, in time order
     t_s = 20.0
@@ -282,12 +285,14 @@ def _p64(t) -> dict:
 def _tloss(t, duration_s: float) -> dict:
     if not isinstance(t, dict):
         raise InputError("[tloss] must be a table")
-    _keys(t, {"percent", "profile", "sources", "bursts"}, "tloss")
-    given = [k for k in ("percent", "profile", "sources", "bursts") if k in t]
+    _keys(t, {"percent", "profile", "sources", "bursts", "rr_cdu"}, "tloss")
+    given = [k for k in ("percent", "profile", "sources", "bursts", "rr_cdu") if k in t]
     if len(given) != 1:
-        raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts")
+        raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts, rr_cdu")
     k = given[0]
     v = t[k]
+    if k == "rr_cdu":
+        return _rr_cdu(v)
     if k == "percent":
         return {"percent": _num(v, "tloss.percent", 0, 100, hi_open=True)}
     if k == "profile":
@@ -327,3 +332,19 @@ def _tloss(t, duration_s: float) -> dict:
     if mct * TICKS_PER_MCT >= per * TICKS_PER_MS:
         raise InputError("tloss.bursts steal 100 % or more of the processor")
     return {"bursts": {"mct": int(mct), "period_ms": per, "phase_ms": ph}}
+
+
+def _rr_cdu(v) -> dict:
+    """[tloss] rr_cdu: the rendezvous-radar CDUs as counter sources (apollo11.md 2.3): one source per
+    channel at machine.toml's rate times ``scale``, switched on from start_s to stop_s (None: to the end)."""
+    from executive.data_tables import machine_constants
+
+    _keys(v, {"start_s", "stop_s", "scale"}, "tloss.rr_cdu")
+    cdu = machine_constants()["counters"]["rr_cdu"]
+    scale = _num(v.get("scale", 1.0), "tloss.rr_cdu scale", 0, 1)
+    a = _num(v.get("start_s", 0.0), "tloss.rr_cdu start_s", 0)
+    b = v.get("stop_s")
+    if b is not None:
+        b = _num(b, "tloss.rr_cdu stop_s", a)
+    rate = cdu["rate_per_channel"] * scale
+    return {"sources": [{"rate": rate, "start_s": a, "stop_s": b} for _ in range(cdu["channels"])]}
