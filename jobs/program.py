@@ -40,7 +40,8 @@ def program_names() -> list[str]:
 class FlightProgram:
     """State of the flight program outside erasable guidance cells: displays, radar, DAP, crew I/O."""
 
-    def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False):
+    def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False,
+                 radar_interlock: bool = False):
         self.m = m
         self.name = name
         self.revision = revisions.get(name)
@@ -51,6 +52,7 @@ class FlightProgram:
         self.vehicle = VehicleIO(lm, m.env)
         self.lrbypass = lrbypass
         self.flundisp = flundisp
+        self.radar_interlock = radar_interlock   # RADSTALL's BAILOUT 1210/31210 check (jobs/radar.py)
         self.flashing = FlashingDisplay()   # the job asleep on a flashing display, the crew's PROCEED
         self.pinball = Pinball()            # DSPLOCK, the monitor bits, the NVSUBUSY sleeper (V16N68)
         self.verb_buffer = ""               # the keys of the verb being keyed (CHARIN)
@@ -74,6 +76,7 @@ class FlightProgram:
         self.e.RODFLAG = False
         self.flashing.forget()
         self.pinball.restart()         # STARTSB2: DSPLOCK, MONSAVE/MONSAVE1 (the monitor), DSPLIST cleared
+        self.radar_device.restart()    # the restart clears every MODECADR (RADCADR too)
         self.verb_buffer = ""
         self.t5adr = "DAPIDLER"
         self.vehicle.dap_idle(True)

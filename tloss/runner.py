@@ -99,7 +99,7 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides
             continue
         if k == "duration_s":
             sc["duration_s"] = v
-        elif k in ("job_cost_scale", "lrbypass", "flundisp"):
+        elif k in ("job_cost_scale", "lrbypass", "flundisp", "radar_interlock"):
             raw.setdefault("options", {})[k] = v
         elif k == "tloss_model":
             raw["tloss"] = v
@@ -161,7 +161,8 @@ class Run:
             lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
         self.lm = lm
         self.e = e = flight_state(pad, lm, p64=None if p64m is None else p64m.st)
-        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"])
+        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"],
+                                     radar_interlock=opts.get("radar_interlock", False))
         fp.p64 = p64m
         m.entries["EXTRAJOB"] = _extrajob
         k = machine_constants()["interrupts"]

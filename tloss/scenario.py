@@ -22,6 +22,8 @@ Format (every table optional except [scenario]):
     lrbypass = false              # LRBYPASS: no radar reads, radar jobs or R12 processing
     flundisp = false              # FLUNDISP: P66 passes end without a display
     job_cost_scale = 1.0          # multiplies every [jobs] cost (sensitivity)
+    radar_interlock = false       # RADSTALL's two-readers check, BAILOUT 1210/31210 (jobs/radar.py);
+                                  # in every listing, off by default until the speed fixtures move
 
     [padload]                     # overrides, listing names: TAUHZ = 5.0, "2LATE466" = 150 ...
 
@@ -73,7 +75,7 @@ _TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64"}
 _SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "seed"}
 _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
          "manual_thrust_N"}
-_OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
+_OPTS = {"lrbypass", "flundisp", "job_cost_scale", "radar_interlock"}
 _ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click", "keys"}
 _KEYED = ("V16N68E", "KEYREL")          # the keyed sequences the DSKY model knows (jobs/displays.py CHARIN)
 KEY_INTERVAL_S = 0.5                    # estimated: a crew member keys about two keys a second
@@ -171,6 +173,10 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
     opts = raw.get("options", {})
     _keys(opts, _OPTS, "options")
     oo = {"lrbypass": False, "flundisp": False, "job_cost_scale": 1.0}
+    if "radar_interlock" in opts:          # only when given: configs without it stay as they were
+        oo["radar_interlock"] = opts["radar_interlock"]
+        if not isinstance(oo["radar_interlock"], bool):
+            raise InputError("options.radar_interlock must be true or false")
     for k in ("lrbypass", "flundisp"):
         if k in opts:
             if not isinstance(opts[k], bool):
