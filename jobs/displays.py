@@ -8,7 +8,8 @@ revision's P66 display form (manifest feature ``p66_display``):
 
 - ``REFLASH`` (LM131R1): MAKEPLAY raises the job to PRIO33 (M9), the display is shown, the previous
   flashing display job is woken and sent to ENDOFJOB (XCHTOEND), and this job sleeps in ENDIDLE holding
-  its core set (and, before Luminary 173, its VAC) until the next REFLASH replaces it;
+  its core set (and, before Luminary 173, its VAC) until the next REFLASH replaces it; with the DSKY
+  busy (a keyed monitor) the job first sleeps in NVSUBUSY, as the display job below;
 - ``REGODSPR`` (Luminary 099, LLGE p.814-815, DISPLAY_INTERFACE p.1358-1361): GODSPRS1 starts a NOVAC
   display job at the user's priority (PRIORITY MASK PRIO37) and returns; the guidance job ends
   (ENDLLJOB), freeing its core set and VAC.  The display job (MAKEPLAY) raises itself to PRIO33 when first
@@ -57,7 +58,12 @@ def reflash(m, job, fp, noun: str, on_proceed, cost: str | None = None):
     The sleep address is fp.flashing's (tasks/flashing.py) for every flashing display (tasks/crew.py
     wakes it on PROCEED)."""
     yield ops.prio(0o33)                       # MAKEPLAY: PRIOCHNG PRIO33
+    if fp.pinball.busy() or fp.pinball.dsplist is not None:
+        if not (yield from _in_job_busy(m, job, fp)):
+            yield ops.END_OP
+            return
     yield m.w("jobs", cost or noun)
+    fp.pinball.nvsub_passed()                   # NVSUB passed: KILMONON
     m.trace.emit(m.env.now, "display", job.name, job.id, noun)
     flashing = fp.flashing
     old = flashing.job_id
@@ -76,13 +82,41 @@ def reflash(m, job, fp, noun: str, on_proceed, cost: str | None = None):
 def regodsp(m, job, fp, noun: str, cost: str | None = None):
     """REGODSP ``noun``: a static display (no crew response awaited); a flashing display job still
     asleep is sent to ENDOFJOB as by REFLASH; then this job ends."""
+    if fp.pinball.busy() or fp.pinball.dsplist is not None:
+        if not (yield from _in_job_busy(m, job, fp)):
+            yield ops.END_OP
+            return
     yield m.w("jobs", cost or noun)
+    fp.pinball.nvsub_passed()                   # NVSUB passed: KILMONON
     m.trace.emit(m.env.now, "display", job.name, job.id, noun)
     old = fp.flashing.take_over()
     if old is not None:
         yield from m.jobwake(old)
         yield ops.REL_OP
     yield ops.END_OP
+
+
+def _in_job_busy(m, job, fp):
+    """A display inside its caller's job (REFLASH, REGODSP: GOFLASH2 -> MAKEPLAY) while the DSKY is busy
+    or a job sleeps in NVSUBUSY: OKTOPLAY's WITCHONE wakes the NVSUBUSY sleeper (or else the ENDIDLE one,
+    a flashing display) into ENDOFJOB; while NVSUB is busy the job sleeps in NVSUBUSY holding its core set
+    (and its VAC, unless the revision has VACRLEAS).  True: RELDSP woke it, the display goes on; False:
+    the next display job woke it into ENDOFJOB."""
+    pin = fp.pinball
+    old = pin.take_sleeper()
+    if old is None:
+        old = fp.flashing.take_over()
+    if old is not None:
+        yield from m.jobwake(old)
+        yield ops.REL_OP
+    while pin.busy():
+        if fp.feat["vacrleas"]:
+            m.vacrleas(job)
+        yield m.w("jobs", "MAKEPLAY_BUSY")
+        yield ops.sleep(pin.sleep(job.id))
+        if not pin.woken_to_play(job.id):
+            return False
+    return True
 
 
 def regodspr(m, job, fp, noun: str, cost: str | None = None):

@@ -160,3 +160,27 @@ def test_bad_key_events_are_one_line_input_errors(tmp_path, event, message):
     p.write_text(HOVER.format(duration=20.0) + f'[[crew]]\nt_s = 5.0\naction = "keys"\n{event}\n')
     with pytest.raises(InputError, match=message):
         runner.build_config(str(p))
+
+
+def test_in_job_reflash_sleeps_in_nvsubusy_on_lm131r1(tmp_path):
+    """LM131R1's P66 display is REFLASH inside the guidance job (GOFLASH2 -> MAKEPLAY): with the DSKY busy
+    the SERVICER/ROD job wakes the previous sleeper into ENDOFJOB (WITCHONE) and sleeps in NVSUBUSY holding
+    its core set and VAC, without showing V06N60; after KEY REL the sleeper shows it (PLAYJUM1) and goes on
+    to ENDIDLE as a flashing display."""
+    text = (HOVER.format(duration=22.0).replace('program = "LUMINARY099"', 'program = "LM131R1"')
+            + _keys(10.0, "V16N68E") + _keys(20.0, "KEYREL"))
+    p = tmp_path / "s.toml"
+    p.write_text(text)
+    tr = Trace(detail=True)
+    s = runner.run(runner.build_config(str(p)), tr)
+    rec = tr.records
+    assert s["alarms"] == []
+    shown = [t for t, k, n, d in rec if k == "display" and d[1] == "V06N60"]
+    assert shown and not [t for t in shown if 10.7 * TPS < t < 20 * TPS]   # none while the DSKY is busy
+    assert [t for t in shown if 20 * TPS < t < 20.3 * TPS]                 # the released sleeper shows it
+    for t in [t for t, k, n, d in rec if k == "job_new" and n == "SERVICER" and 11 * TPS < t < 20 * TPS]:
+        asleep = [(v[0]) for v in _live_at(rec, t).values() if v[1]]
+        assert len(asleep) == 1 and asleep[0] in ("SERVICER", "RODJOB")     # one guidance job in NVSUBUSY
+    vac_of = {d[0]: d[2] for t, k, n, d in rec if k == "job_new"}
+    sleepers = [d[0] for t, k, n, d in rec if k == "sleep" and 11 * TPS < t < 20 * TPS]
+    assert sleepers and all(vac_of[j] for j in sleepers)                   # each holds its VAC (no VACRLEAS)
