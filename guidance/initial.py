@@ -1,5 +1,6 @@
 """The flight state at the start of a run: the erasable as SERVICER would have left it, and the crew's
-attitude mode the revision allows.  One builder, used by the runner (tloss/runner.py, on the machine) and
+attitude mode the revision allows (its P66's: a run that starts in P64 is flown as the script says).  One
+builder, used by the runner (tloss/runner.py, on the machine) and
 by the ideal-timing driver (guidance/ideal.py).
 
 At t = 0 a SERVICER pass has just ended: the state is navigated from the plant's R, V and mass (NORMLIZE-
@@ -29,8 +30,8 @@ def flight_state(pad, lm, unfc2=None, p64=None) -> Erasable:
     """A fresh Erasable for a run starting at t = 0 with the plant ``lm``: navigated state, INITCDUW,
     UNFC/2 = ``unfc2`` (default the hover command (GHZ, 0, 0)), X-axis override allowed; with ``p64`` (a
     guidance.p64.P64Erasable at high gate) LAND, HCALC, MODREG 64, WCHPHASE/WCHPHOLD 1, X-axis override
-    inhibited and P64's thrust command if it has one.  Zeroes the PIPAs and applies ``attitude_hold`` to
-    the crew's switch (both on ``lm``)."""
+    inhibited and P64's thrust command if it has one.  Zeroes the PIPAs and, for a start in P66, applies
+    ``attitude_hold`` to the crew's switch (both on ``lm``)."""
     e = Erasable()
     init_state(e, pad, lm.r, lm.v, lm.mass, 0, lm.land, lm.wm)
     initcduw(e)
@@ -44,5 +45,6 @@ def flight_state(pad, lm, unfc2=None, p64=None) -> Erasable:
         if any(p64.unfc2):
             e.UNFC2 = tuple(float(x) for x in p64.unfc2)
     lm.zero_pipas()
-    lm.crew["attitude_hold"] = attitude_hold(lm.crew["attitude_hold"], pad)
+    if p64 is None:                           # the capability is P66's; P64 is flown as the script says
+        lm.crew["attitude_hold"] = attitude_hold(lm.crew["attitude_hold"], pad)
     return e

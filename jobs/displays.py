@@ -27,7 +27,8 @@ from __future__ import annotations
 
 from executive import ops
 
-__all__ = ["dispex66", "reflash", "regodsp", "regodspr", "makeplay", "mondo", "charin", "dspmmjob", "register",
+__all__ = ["dispex66", "reflash", "regodsp", "regodspr", "reflashr", "makeplay", "makeflash", "mondo", "charin",
+           "dspmmjob", "register",
            "MONDO_PRIO", "CHARIN_PRIO"]
 
 MONDO_PRIO = 0o30      # PINBALL p.438 MONREQ: CAF CHRPRIO, TC NOVAC MONDO (CHRPRIO OCT 30000, p.461)
@@ -132,7 +133,9 @@ def makeplay(m, job, fp, noun: str, cost: str | None = None):
     sleeper, then NVSUB: out (cost ``cost`` or ``noun``), or asleep in NVSUBUSY while the DSKY is busy."""
     yield ops.prio(0o33)                        # MAKEPLAY: PRIOCHNG PRIO33 "for fast jobs after wake"
     pin = fp.pinball
-    old = pin.take_sleeper()                    # OKTOPLAY: WITCHONE (DSPLIST), JOBWAKE, XCHTOEND
+    old = pin.take_sleeper()                    # OKTOPLAY: WITCHONE (DSPLIST, else CADRSTOR), JOBWAKE,
+    if old is None:                             # XCHTOEND
+        old = fp.flashing.take_over()
     if old is not None:
         yield from m.jobwake(old)
         yield ops.REL_OP
@@ -147,6 +150,44 @@ def makeplay(m, job, fp, noun: str, cost: str | None = None):
     pin.nvsub_passed()                          # NVSUB passed: KILMONON
     m.trace.emit(m.env.now, "display", job.name, job.id, noun)
     yield ops.END_OP                            # ISITN00: not flash, not GOPERF -> ENDOFJOB
+
+
+def reflashr(m, job, fp, noun: str, on_proceed, cost: str | None = None):
+    """REFLASHR ``noun`` (GODSPRS -> GODSPRS1 -> VACDSP/SPVAC): a FINDVAC display job (MAKEFLASH) at the
+    user's nominal priority, then the immediate return (CALL CADR +4: ENDLLJOB)."""
+    yield m.w("jobs", "GODSPRS1")
+    yield from m.findvac(job.prio, "MAKEFLASH", noun, on_proceed, cost)
+    yield ops.REL_OP
+
+
+def makeflash(m, job, fp, noun: str, on_proceed, cost: str | None = None):
+    """The display job of an R-form flashing display: PRIOCHNG PRIO33, WITCHONE/XCHTOEND on the old
+    sleeper, NVSUB (asleep in NVSUBUSY while the DSKY is busy), then FLASHSUB/ENDIDLE: asleep holding its
+    core set and VAC until the crew's PROCEED (ENDIT: PRIOCHNG back to the user's priority, then the
+    user's PROCEED return ``on_proceed(fp)`` in this job) or the next display's XCHTOEND; ENDOFJOB."""
+    user_prio = job.prio                         # MAKEPLAY: USERPRIO := PRIORITY MASK PRIO37
+    yield ops.prio(0o33)
+    pin = fp.pinball
+    old = pin.take_sleeper()
+    if old is None:
+        old = fp.flashing.take_over()
+    if old is not None:
+        yield from m.jobwake(old)
+        yield ops.REL_OP
+    while pin.busy():
+        yield m.w("jobs", "MAKEPLAY_BUSY")
+        yield ops.sleep(pin.sleep(job.id))
+        if not pin.woken_to_play(job.id):
+            yield ops.END_OP
+            return
+    yield m.w("jobs", cost or noun)
+    pin.nvsub_passed()
+    m.trace.emit(m.env.now, "display", job.name, job.id, noun)
+    yield ops.sleep(fp.flashing.show(job.id))    # FLASHSUB -> ENDIDLE (CADRSTOR)
+    if fp.flashing.answered(job.id):
+        yield ops.prio(user_prio)                # ENDIT: CA USERPRIO, PRIOCHNG
+        on_proceed(fp)                           # BANKJUMP to the user's CADR +2 (P64CEED)
+    yield ops.END_OP
 
 
 def mondo(m, job, fp):
@@ -198,5 +239,7 @@ def dspmmjob(m, job, fp):
 def register(m, fp) -> None:
     m.entries["DSPMMJOB"] = lambda m, job: dspmmjob(m, job, fp)
     m.entries["MAKEPLAY"] = lambda m, job, noun, cost=None: makeplay(m, job, fp, noun, cost)
+    m.entries["MAKEFLASH"] = lambda m, job, noun, on_proceed, cost=None: makeflash(m, job, fp, noun, on_proceed,
+                                                                                  cost)
     m.entries["MONDO"] = lambda m, job: mondo(m, job, fp)
     m.entries["CHARIN"] = lambda m, job, key: charin(m, job, fp, key)

@@ -26,9 +26,14 @@ from guidance.p64.approach import (erected_frame, frame_azimuth, measured_accele
                                    site_at_start)
 from guidance.p64.core import RootFailure
 
-from .displays import reflash, regodsp
+from .displays import reflash, reflashr, regodsp, regodspr
 
-__all__ = ["P64Machine", "p64_pass", "high_gate", "HIGH_GATE", "ALARM_01406"]
+__all__ = ["P64Machine", "p64_pass", "high_gate", "HIGH_GATE", "ALARM_01406", "NotModelled", "crew_takeover"]
+
+
+class NotModelled(RuntimeError):
+    """The run reached flight-program behaviour this model does not have (the runner reports it as one
+    line, like bad input): Luminary 099's automatic P64 -> P65 switch (manifest p64_exit P65START)."""
 
 ALARM_01406 = 0o1406       # ROOTPSRS bad return in TTF/8CL (WHATALM, P63/P64)
 
@@ -63,6 +68,7 @@ def p64_pass(m, job, fp):
     # QUADGUID/AFCCALC .. EXTLOGIC/CGCALC .. EXNORM: the costs of the stretches, then the pass itself
     # (its outputs become visible at the end of the interpretive stretch, as the listing stores them).
     if st.wchphase == 2 and st.flpass0 == 0:            # GUILDRET: NEWPHASE+2 = STARTP66
+        _exit_modelled(m, fp)
         out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
                             np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
         assert out.action == "STARTP66"
@@ -93,6 +99,7 @@ def p64_pass(m, job, fp):
         # then finds GUILDRET's NEWPHASE+2 and goes to STARTP66 (the hand-over once, by whichever
         # job gets there first; a later one just continues into GUILDENSTERN's P66 path)
         if not pm.handed_over:
+            _exit_modelled(m, fp)
             _handover(m, job, fp)
         return True
     pm.last = out
@@ -135,11 +142,32 @@ def p64_pass(m, job, fp):
     if fp.flundisp:
         yield ops.END_OP
         return False
+    if fp.feat["p64_display"] == "REFLASHR":        # R-forms: a separate display job, then ENDLLJOB
+        if out.display.get("flashing"):
+            yield from reflashr(m, job, fp, "V06N64", _p64ceed, cost="P64_DISPLAY")
+        else:
+            yield from regodspr(m, job, fp, "V06N64", cost="P64_DISPLAY")
+        yield ops.END_OP
+        return False
     if out.display.get("flashing"):
         yield from reflash(m, job, fp, "V06N64", _p64ceed, cost="P64_DISPLAY")
     else:
         yield from regodsp(m, job, fp, "V06N64", cost="P64_DISPLAY")
     return False
+
+
+def _exit_modelled(m, fp) -> None:
+    """The approach phase's end: STARTP66 is modelled; Luminary 099's P65START is not (NotModelled)."""
+    if fp.feat["p64_exit"] != "STARTP66":
+        raise NotModelled(f"{fp.name} switches from P64 to {fp.feat['p64_exit']} at "
+                          f"{ticks_to_seconds(m.env.now):.1f} s: P65 is not modelled (end the scenario "
+                          f"earlier, or take P66 in attitude hold with a ROD click)")
+
+
+def crew_takeover(m, job, fp) -> None:
+    """GUILDENSTERN in P64 (LLGE p.800-801 STABL?/P66NOW?): attitude hold and the ROD switch clicked ->
+    STARTP66; the P64 state is handed to P66 as at the automatic switch."""
+    _handover(m, job, fp)
 
 
 def _handover(m, job, fp) -> None:

@@ -13,7 +13,7 @@ from guidance.throttle import throttle
 from tasks.phases import phase_3_guidance, phase_5_3
 
 from .displays import dispex66
-from .p64 import p64_pass as p64_machine_pass
+from .p64 import crew_takeover as p64_crew_takeover, p64_pass as p64_machine_pass
 
 __all__ = ["lunland", "guildenstern", "p66_pass", "rodcomp", "rodjob", "guidrestart", "register",
            "ALARM_01466"]
@@ -34,7 +34,9 @@ def guildenstern(m, job, fp):
     otherwise the automatic entry at the end of P64 (STARTP66), as every scenario here starts."""
     e, pad = fp.e, fp.pad
     if fp.p64 is not None and fp.p64.active:           # P64 (jobs/p64.py) until its STARTP66
-        if not (yield from p64_machine_pass(m, job, fp)):
+        if fp.vehicle.crew["attitude_hold"] and e.RODCOUNT != 0:
+            p64_crew_takeover(m, job, fp)                # STABL?/P66NOW?: ROD clicked in ATT HOLD
+        elif not (yield from p64_machine_pass(m, job, fp)):
             return
     if e.MODREG != 66:
         yield m.w("jobs", "STARTP66", interp=True)

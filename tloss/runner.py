@@ -34,7 +34,7 @@ from guidance.initial import attitude_hold, flight_state
 from guidance.p64 import COUNTEM
 from guidance.padload import load_pad
 from guidance.plant.lm import LM
-from jobs.p64 import high_gate
+from jobs.p64 import NotModelled, high_gate
 from jobs.program import FlightProgram, program_names
 from tasks.crew import press_keys
 from tasks.phases import phase_5_4
@@ -221,7 +221,10 @@ class Run:
         stop = end
         while t < stop:
             t = min(t + step, stop)
-            m.run(t)
+            try:
+                m.run(t)
+            except NotModelled as exc:            # e.g. Luminary 099's P65: one line, as bad input
+                raise InputError(str(exc)) from None
             if fp.touchdown_seen and stop == end:
                 stop = min(end, m.env.now + after)
         fp.vehicle.catch_up()                     # the plant at the run's end (Run.lm for callers)

@@ -49,7 +49,8 @@ def test_manifest_entry_states_the_listing():
     assert (f["prio21"], f["prio23"], f["rodjob_prio"], f["vacrleas"]) == (False, False, 0o22, False)
     assert (f["alarm_table"], f["p66_display"], f["guidance_restart_prio"]) == ("alarms_4digit", "REGODSPR", 0o21)
     assert (c["has_p66hz"], c["crew_holds_attitude"]) == (False, True)
-    assert r.p64 is None and r.shares is None
+    assert (f["p64_display"], f["p64_exit"]) == ("REFLASHR", "P65START")
+    assert r.p64 == "luminary099.toml" and r.shares is None
     assert all("Luminary099" in s or "apollo11.md" in s or "no PRIO23" in s for s in r.feature_sources.values())
 
 

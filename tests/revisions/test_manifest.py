@@ -77,7 +77,7 @@ def test_readers_agree_with_the_manifest():
     assert program_names() == sorted(revisions.names())
     assert [n for n, _ in runner.programs()] == sorted(revisions.names())
     assert dict(runner.programs())["LUMINARY131"] == revisions.get("LUMINARY131").description
-    assert p64_revisions() == ["LM131R1", "LUMINARY210", "LUMINARY178"]
+    assert p64_revisions() == ["LM131R1", "LUMINARY210", "LUMINARY178", "LUMINARY099"]
     assert load_program("LUMINARY178")["features"] == dict(revisions.get("LUMINARY178").features)
     # capabilities reach guidance as pad flags; HAS_P66HZ is no longer in any padload file
     assert load_pad("LUMINARY131").HAS_P66HZ is False and load_pad("LUMINARY131").CREW_HOLDS_ATTITUDE is True
