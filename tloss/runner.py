@@ -2,8 +2,9 @@
 
 API (stable; the sweep, timeline and check commands build on it):
 
-- ``build_config(scenario=None, program=None, tloss=None, seed=None, **overrides) -> dict``:
+- ``build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, **overrides) -> dict``:
   a validated, JSON-serialisable run configuration (raises ``tloss.errors.InputError``).
+  ``sets`` are `--set KEY=VALUE` pairs applied to the raw scenario first (tloss.scenario.apply_sets);
   ``tloss`` is a constant percentage that replaces the scenario's TLOSS model; overrides may set
   ``duration_s``, ``job_cost_scale``, ``lrbypass``, ``tloss_model`` (a [tloss] table), ``padload``
   or ``p64`` (a dict of [p64] keys, e.g. ``{"config": "A"}``: updates or adds the scenario's [p64]).
@@ -42,7 +43,7 @@ from tasks.phases import phase_5_4
 from .models import tloss_model, tloss_percent_label
 from .errors import InputError
 from .metrics import summarize
-from .scenario import builtin_names, resolve, validate
+from .scenario import apply_sets, builtin_names, resolve, validate
 
 __all__ = ["build_config", "run", "Run", "scenarios", "programs"]
 
@@ -75,10 +76,11 @@ def _pct(x, what="--tloss") -> float:
     return float(x)
 
 
-def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides) -> dict:
-    """Resolve a scenario (built-in name or TOML path) and the command-line overrides into a config."""
+def build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, **overrides) -> dict:
+    """Resolve a scenario (built-in name or TOML path) and the command-line overrides into a config.
+    ``sets``: (KEY, value) pairs of ``--set KEY=VALUE`` (tloss.scenario.apply_sets), applied first."""
     name, raw = resolve(scenario)
-    raw = copy.deepcopy(raw)
+    raw = copy.deepcopy(raw) if not sets else apply_sets(raw, sets)
     if not isinstance(raw, dict) or "scenario" not in raw:
         raise InputError(f"{name}: missing [scenario] table")
     if not isinstance(raw["scenario"], dict):
