@@ -10,8 +10,10 @@ The machine never sees guidance; guidance never sees priorities.
 from __future__ import annotations
 
 import revisions
+from executive.data_tables import machine_constants
 from tasks import crew, dap, periodic, r10r11, readaccs, rodtask
 from tasks.flashing import FlashingDisplay
+from tasks.pinball import Pinball
 from tasks.phases import phase_2_21, phase_3_guidance, phase_5_3, phase_5_4, phase_5_servicer
 
 from . import displays, p66, radar, servicer
@@ -38,7 +40,8 @@ def program_names() -> list[str]:
 class FlightProgram:
     """State of the flight program outside erasable guidance cells: displays, radar, DAP, crew I/O."""
 
-    def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False):
+    def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False,
+                 radar_interlock: bool = False):
         self.m = m
         self.name = name
         self.revision = revisions.get(name)
@@ -49,7 +52,11 @@ class FlightProgram:
         self.vehicle = VehicleIO(lm, m.env)
         self.lrbypass = lrbypass
         self.flundisp = flundisp
+        self.radar_interlock = radar_interlock   # RADSTALL's BAILOUT 1210/31210 check (jobs/radar.py)
         self.flashing = FlashingDisplay()   # the job asleep on a flashing display, the crew's PROCEED
+        self.pinball = Pinball()            # DSPLOCK, the monitor bits, the NVSUBUSY sleeper (V16N68)
+        self.verb_buffer = ""               # the keys of the verb being keyed (CHARIN)
+        m.codes = machine_constants()[self.feat["alarm_table"]]   # the revision's BAILOUT codes
         self.pipctr = -1               # R10,R11 pass counter (PIPCTR); -1: chain not running
         self.t5adr = "PAXIS"           # T5ADR: 'PAXIS' or 'DAPIDLER'
         self.dap_wanted = True         # CHEKBITS would start the DAP (PGNCS, IMU good)
@@ -68,5 +75,8 @@ class FlightProgram:
         a rebuilt group 2 continues the R10,R11 chain where it was (M15)."""
         self.e.RODFLAG = False
         self.flashing.forget()
+        self.pinball.restart()         # STARTSB2: DSPLOCK, MONSAVE/MONSAVE1 (the monitor), DSPLIST cleared
+        self.radar_device.restart()    # the restart clears every MODECADR (RADCADR too)
+        self.verb_buffer = ""
         self.t5adr = "DAPIDLER"
         self.vehicle.dap_idle(True)

@@ -35,8 +35,9 @@ from guidance.initial import attitude_hold, flight_state
 from guidance.p64 import COUNTEM
 from guidance.padload import load_pad
 from guidance.plant.lm import LM
-from jobs.p64 import high_gate
+from jobs.p64 import NotModelled, high_gate
 from jobs.program import FlightProgram, program_names
+from tasks.crew import press_keys
 from tasks.phases import phase_5_4
 
 from .models import tloss_model, tloss_percent_label
@@ -100,7 +101,7 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, 
             continue
         if k == "duration_s":
             sc["duration_s"] = v
-        elif k in ("job_cost_scale", "lrbypass", "flundisp"):
+        elif k in ("job_cost_scale", "lrbypass", "flundisp", "radar_interlock"):
             raw.setdefault("options", {})[k] = v
         elif k == "tloss_model":
             raw["tloss"] = v
@@ -162,7 +163,8 @@ class Run:
             lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
         self.lm = lm
         self.e = e = flight_state(pad, lm, p64=None if p64m is None else p64m.st)
-        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"])
+        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"],
+                                     radar_interlock=opts.get("radar_interlock", False))
         fp.p64 = p64m
         m.entries["EXTRAJOB"] = _extrajob
         k = machine_constants()["interrupts"]
@@ -208,6 +210,8 @@ class Run:
                         attitude_hold=crew["attitude_hold"])
         elif a == "extra_jobs":
             _extra_jobs(m, ev["value"], ev["prio"])
+        elif a == "keys":                         # DSKY keys, one KEYRUPT1 each (tasks/crew.py)
+            press_keys(m, fp, ev["value"], ev["interval_s"])
 
     def execute(self) -> dict:
         cfg = self.cfg
@@ -219,7 +223,10 @@ class Run:
         stop = end
         while t < stop:
             t = min(t + step, stop)
-            m.run(t)
+            try:
+                m.run(t)
+            except NotModelled as exc:            # e.g. Luminary 099's P65: one line, as bad input
+                raise InputError(str(exc)) from None
             if fp.touchdown_seen and stop == end:
                 stop = min(end, m.env.now + after)
         fp.vehicle.catch_up()                     # the plant at the run's end (Run.lm for callers)

@@ -24,6 +24,8 @@ Format (every table optional except [scenario]):
     lrbypass = false              # LRBYPASS: no radar reads, radar jobs or R12 processing
     flundisp = false              # FLUNDISP: P66 passes end without a display
     job_cost_scale = 1.0          # multiplies every [jobs] cost (sensitivity)
+    radar_interlock = false       # RADSTALL's two-readers check, BAILOUT 1210/31210 (jobs/radar.py);
+                                  # in every listing, off by default until the speed fixtures move
 
     [padload]                     # overrides, listing names: TAUHZ = 5.0, "2LATE466" = 150 ...
 
@@ -32,6 +34,9 @@ Format (every table optional except [scenario]):
     profile = [[0.0, 0.0], [120.0, 60.0]]   #   piecewise linear: [time_s, percent] ...
     sources = [{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]  # counter inputs, 1 MCT per count
     bursts = { mct = 128, period_ms = 10.0, phase_ms = 0.0 }   # discrete blocks
+    rr_cdu = { start_s = 0.0, stop_s = 150.0, scale = 1.0 }     # Apollo 11's rendezvous-radar CDU fault:
+    #   CDUT and CDUS counting at their maximum rate (machine.toml [counters.rr_cdu], 2 x 6,400 counts/s
+    #   = 15 %) times ``scale`` (0..1; 0.867 gives Eyles's 13 %), from start_s to stop_s (default: the end)
 
     [[crew]]                      # the crew's script, in time order
     t_s = 20.0
@@ -43,6 +48,9 @@ Format (every table optional except [scenario]):
     # action = "extra_jobs" value = 8  prio = 0o10   # a burst of extra NOVAC jobs (load study)
     # action = "lpd_click" value = { az = 1, el = -2 }  # LPD redesignation clicks (P64, COUNT'EM)
     # action = "proceed" also answers the flashing V06N64 in P64 (P64CEED)
+    # action = "keys" value = "V16N68E" | "KEYREL"   # DSKY keys (KEYRUPT1 -> CHARIN), one every
+    #          interval_s = 0.5 (default; estimated: about two keys a second); V16N68E keys the noun-68
+    #          monitor (MONREQ every 1 s, MONDO; NVSUB busy), KEYREL releases the DSKY
 
     [p64]                         # start at high gate in P64 (jobs/p64.py); [initial] is then ignored
     config = "B"                  # Memo 194 configuration A | B | C
@@ -69,8 +77,10 @@ _TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64"}
 _SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "seed"}
 _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
          "manual_thrust_N"}
-_OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
-_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click"}
+_OPTS = {"lrbypass", "flundisp", "job_cost_scale", "radar_interlock"}
+_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click", "keys"}
+_KEYED = ("V16N68E", "KEYREL")          # the keyed sequences the DSKY model knows (jobs/displays.py CHARIN)
+KEY_INTERVAL_S = 0.5                    # estimated: a crew member keys about two keys a second
 _P64 = {"config", "fix", "quant_mode", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
         "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
 
@@ -165,6 +175,10 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
     opts = raw.get("options", {})
     _keys(opts, _OPTS, "options")
     oo = {"lrbypass": False, "flundisp": False, "job_cost_scale": 1.0}
+    if "radar_interlock" in opts:          # only when given: configs without it stay as they were
+        oo["radar_interlock"] = opts["radar_interlock"]
+        if not isinstance(oo["radar_interlock"], bool):
+            raise InputError("options.radar_interlock must be true or false")
     for k in ("lrbypass", "flundisp"):
         if k in opts:
             if not isinstance(opts[k], bool):
@@ -188,7 +202,7 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
     events = []
     last = -1.0
     for i, ev in enumerate(crew):
-        _keys(ev, {"t_s", "action", "value", "prio", "manual_thrust_N"}, f"crew #{i + 1}")
+        _keys(ev, {"t_s", "action", "value", "prio", "manual_thrust_N", "interval_s"}, f"crew #{i + 1}")
         if "t_s" not in ev or "action" not in ev:
             raise InputError(f"crew event #{i + 1} needs t_s and action")
         t = _num(ev["t_s"], f"crew #{i + 1} t_s", 0)
@@ -220,6 +234,8 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             if not isinstance(v, dict) or not v or set(v) - {"az", "el"} or any(
                     isinstance(x, bool) or not isinstance(x, int) or not -20 <= x <= 20 for x in v.values()):
                 raise InputError(f"crew #{i + 1}: lpd_click value must be {{az = n, el = n}} (integers -20..20)")
+        elif a == "keys":
+            e.update(_crew_keys(ev, i))
         elif a == "extra_jobs":
             if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 20:
                 raise InputError(f"crew #{i + 1}: extra_jobs value must be an integer 1..20")
@@ -238,6 +254,13 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
                              f"(programs with P64 data: {', '.join(with_p64)})")
         out["p64"] = _p64(raw["p64"])
     return out
+
+
+def _crew_keys(ev: dict, i: int) -> dict:
+    """A "keys" crew event: a keyed sequence the DSKY model knows and the spacing of its keys."""
+    if ev.get("value") not in _KEYED:
+        raise InputError(f"crew #{i + 1}: keys value must be one of {', '.join(_KEYED)}")
+    return {"interval_s": _num(ev.get("interval_s", KEY_INTERVAL_S), f"crew #{i + 1} interval_s", 0.05, 10)}
 
 
 def _p64(t) -> dict:
@@ -270,12 +293,14 @@ def _p64(t) -> dict:
 def _tloss(t, duration_s: float) -> dict:
     if not isinstance(t, dict):
         raise InputError("[tloss] must be a table")
-    _keys(t, {"percent", "profile", "sources", "bursts"}, "tloss")
-    given = [k for k in ("percent", "profile", "sources", "bursts") if k in t]
+    _keys(t, {"percent", "profile", "sources", "bursts", "rr_cdu"}, "tloss")
+    given = [k for k in ("percent", "profile", "sources", "bursts", "rr_cdu") if k in t]
     if len(given) != 1:
-        raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts")
+        raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts, rr_cdu")
     k = given[0]
     v = t[k]
+    if k == "rr_cdu":
+        return _rr_cdu(v)
     if k == "percent":
         return {"percent": _num(v, "tloss.percent", 0, 100, hi_open=True)}
     if k == "profile":
@@ -317,9 +342,25 @@ def _tloss(t, duration_s: float) -> dict:
     return {"bursts": {"mct": int(mct), "period_ms": per, "phase_ms": ph}}
 
 
+def _rr_cdu(v) -> dict:
+    """[tloss] rr_cdu: the rendezvous-radar CDUs as counter sources (apollo11.md 2.3): one source per
+    channel at machine.toml's rate times ``scale``, switched on from start_s to stop_s (None: to the end)."""
+    from executive.data_tables import machine_constants
+
+    _keys(v, {"start_s", "stop_s", "scale"}, "tloss.rr_cdu")
+    cdu = machine_constants()["counters"]["rr_cdu"]
+    scale = _num(v.get("scale", 1.0), "tloss.rr_cdu scale", 0, 1)
+    a = _num(v.get("start_s", 0.0), "tloss.rr_cdu start_s", 0)
+    b = v.get("stop_s")
+    if b is not None:
+        b = _num(b, "tloss.rr_cdu stop_s", a)
+    rate = cdu["rate_per_channel"] * scale
+    return {"sources": [{"rate": rate, "start_s": a, "stop_s": b} for _ in range(cdu["channels"])]}
+
+
 # --- --set KEY=VALUE (command-line overrides of any scenario key) ----------------------------------
 
-_TLOSS_MODELS = ("percent", "profile", "sources", "bursts")
+_TLOSS_MODELS = ("percent", "profile", "sources", "bursts", "rr_cdu")
 
 
 def parse_set(text: str) -> tuple[str, object]:
@@ -402,12 +443,15 @@ FIELDS = {
         ("lrbypass", "false", "LRBYPASS: no radar reads, radar jobs or R12 processing"),
         ("flundisp", "false", "FLUNDISP: P66 passes end without a display"),
         ("job_cost_scale", "1.0", "multiplies every job cost of the cost table (sensitivity)"),
+        ("radar_interlock", "false", "RADSTALL's two-readers check, BAILOUT 1210/31210 (off by default)"),
     ],
     "tloss": [
         ("percent", "0.0", "constant TLOSS, % of processor time stolen (0 <= percent < 100)"),
         ("profile", "[[0.0, 0.0], [120.0, 60.0]]", "piecewise linear: [time_s, percent] points"),
         ("sources", "[{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]", "counter inputs, 1 MCT per count"),
         ("bursts", "{ mct = 128, period_ms = 10.0, phase_ms = 0.0 }", "discrete blocks of stolen time"),
+        ("rr_cdu", "{ start_s = 0.0, stop_s = 150.0, scale = 1.0 }",
+         "Apollo 11's rendezvous-radar CDUs: 2 x 6,400 counts/s (15 %) times scale"),
     ],
     "p64": [
         ("config", '"B"', "Memo 194 configuration A | B | C"),
@@ -435,6 +479,7 @@ CREW_ACTIONS = [
     'action = "proceed"     PROCEED on the flashing V06N60 (in P64: V06N64, P64CEED)',
     'action = "extra_jobs"  value = 8  prio = 0o10   (a burst of extra NOVAC jobs: a load study)',
     'action = "lpd_click"   value = { az = 1, el = -2 }  (LPD redesignation clicks, P64)',
+    'action = "keys"        value = "V16N68E" | "KEYREL"  interval_s = 0.5  (DSKY keys, one KEYRUPT1 each)',
 ]
 
 
