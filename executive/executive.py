@@ -37,11 +37,13 @@ class Executive:
                     vac = n
                     break
             else:
+                self._holders(self.codes["no_vac"])
                 self._bailout(self.codes["no_vac"])
         for i in range(self.n_sets):
             if self.sets[i] is None:
                 break
         else:
+            self._holders(self.codes["no_coreset"])
             self._bailout(self.codes["no_coreset"])
         if vac:
             self.vacs[vac] = True
@@ -74,6 +76,15 @@ class Executive:
                 self.newjob = 0
         elif word > self._word_of(self.sets[newjob] if newjob > 0 else self.sets[0]):
             self.newjob = i
+
+    def _holders(self, code: int) -> None:
+        """The ``holders`` record before a pool-exhaustion BAILOUT (FINDVAC2, NEXTCORE, FILLED): every
+        occupied core set's job (PRIORITY word, PRIO, asleep, VAC) and every VAC area's job.  Only at
+        these alarms, so off the hot path."""
+        sets = tuple((i, j.id, j.name, j.word, j.prio, j.asleep, j.vac)
+                     for i, j in enumerate(self.sets) if j is not None)
+        vacs = tuple(sorted((j.vac, j.id) for j in self.sets if j is not None and j.vac))
+        self.trace.emit(self.env._now, "holders", f"{code:05o}", sets, vacs)
 
     def _pools(self) -> None:
         self.trace.emit(self.env._now, "pools", "POOLS", sum(1 for s in self.sets if s is not None),

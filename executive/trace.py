@@ -72,9 +72,18 @@ _K = [
     # --- alarms and restart ----------------------------------------------------------------------
     Kind("alarm", ("how", "failreg", "failreg1", "failreg2"), True,
          "ALARM / POODOO / BAILOUT with the 5-digit octal code as name; FAILREG.. after it"),
+    Kind("holders", ("coresets", "vacs"), True,
+         "who held the pools when BAILOUT `name` (the 5-digit octal code of a core-set, VAC-area or waitlist "
+         "exhaustion: 31201/31202/31203, Luminary 099's 01201/01202/01203) was raised; emitted just before that "
+         "`alarm` record, at the same tick.  coresets: one (coreset, job_id, job, word, prio, asleep, vac) per "
+         "occupied core set, set 0 first (word the full 15-bit PRIORITY word, prio its PRIO number, asleep a "
+         "bool, vac 1..5 or 0); vacs: one (vac, job_id) per VAC area in use, lowest first"),
     Kind("restart", ("groups",), True, "software restart (ENEMA/GOPROG3); groups = active groups rebuilt"),
     Kind("phase", ("group", "phase"), False, "PHASCHNG/FASTCHNG: the group's phase is now `phase`"),
     # --- flight program (written by jobs/ and tasks/) ---------------------------------------------
+    Kind("program", ("job_id", "modreg"), True,
+         "the major mode (MODREG) is now `name` ('P64', 'P66', ...): its value at the start of the run "
+         "(job_id -1) and at each NEWMODEX (job_id the job that changed it); modreg the MODREG number"),
     Kind("piptime", ("time_cs",), True, "READACCS read the PIPAs: PIPTIME1 := time_cs"),
     Kind("p66_test", ("job_id", "elapsed_cs", "ok"), True, "P66 lateness test (2LATE466)"),
     Kind("omission", ("job_id", "old_cntthrot", "alarm"), True, "P66 pass omitted (RODFLAG cleared)"),

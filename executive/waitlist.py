@@ -32,6 +32,7 @@ class Waitlist:
         if delay_cs > lim["max_delay_cs"]:
             raise ValueError(f"WAITLIST delay {delay_cs} cs exceeds 16250 cs: use LONGCALL")
         if len(self.tasks) >= self.n_tasks:
+            self._holders(self.codes["waitlist_full"])     # who held the core sets (executive.executive)
             self._bailout(self.codes["waitlist_full"])
         due = (self.env._now // TICKS_PER_CS + delay_cs) * TICKS_PER_CS
         self._seq += 1

@@ -41,6 +41,7 @@ def guildenstern(m, job, fp):
     if e.MODREG != 66:
         yield m.w("jobs", "STARTP66", interp=True)
         g.startp66(e, pad)
+        fp.newmode(job.id)                              # NEWMODEX 66 (the program record)
         fp.vehicle.dap_stoprate()
         # NEWMODEX 66: the major-mode display job (NOVAC PRIO30)
         yield from m.novac(0o30, "DSPMMJOB")

@@ -68,6 +68,11 @@ class FlightProgram:
         for mod in (servicer, p66, displays, radar, readaccs, r10r11, rodtask, dap, periodic, crew):
             mod.register(m, self)
         m.on_restart = self._goprog3
+        self.newmode(-1)               # the major mode the run starts in (MODREG of the initial state)
+
+    def newmode(self, job_id: int) -> None:
+        """NEWMODEX's record: MODREG (the program number on the DSKY) is now the erasable's value."""
+        self.m.trace.emit(self.m.env.now, "program", f"P{self.e.MODREG:02d}", job_id, self.e.MODREG)
 
     def _goprog3(self, m) -> None:
         """GOPROG3's program part: DIDFLAG and RODFLAG cleared; STARTSB1: T5ADR := DAPIDLER; every job

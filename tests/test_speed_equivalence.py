@@ -13,6 +13,15 @@ History of regenerations (each with the reason, and what was shown to stay the s
   summaries equal the previous fixtures' exactly, and ``trace_sha256``, ``schedule_sha256``, the
   record counts, kinds, head and tail are unchanged for every case (the trace did not change).
 
+- issue 13 (who holds the pools at a 1201/1202, and the program of every alarm): two report kinds
+  were added, ``program`` (MODREG at the start and at each NEWMODEX) and ``holders`` (just before a
+  pool-exhaustion BAILOUT); ``observe`` leaves them out of every trace field (``REPORT_KINDS``), and
+  with them left out ``trace_records``, ``trace_kinds``, head, tail, ``trace_sha256`` and
+  ``schedule_sha256`` are unchanged for every case, as are the summaries of the three cases without a
+  pool alarm.  Only restart_bursts.json was rewritten: its one alarm entry (31202 at 10.015973 s)
+  gained ``program`` ("P66") and ``holders`` (its eight core sets and one VAC), in both summaries;
+  nothing else in it changed.
+
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
 """
@@ -26,6 +35,10 @@ FIXTURES = Path(__file__).parent / "fixtures" / "speed"
 LEDGER_KINDS = frozenset({"cpu"})
 """Record kinds that report on the schedule without being part of it (the CPU ledger): the digest
 ``schedule_sha256`` leaves them out, so adding a report kind can be shown to move nothing else."""
+REPORT_KINDS = frozenset({"program", "holders"})
+"""Pure report record kinds added after the fixtures were recorded (nothing in the machine reads
+them): ``observe`` drops them from the trace before every trace field, so their addition moves
+nothing the fixtures hold except the summaries' alarm entries that report them."""
 
 CASES = {
     "hold_rod_const10": dict(scenario="attitude-hold-rod", tloss=10),
@@ -47,21 +60,22 @@ def observe(name: str) -> dict:
     off = json.dumps(runner.run(cfg), sort_keys=True)
     tr = Trace(detail=True)
     on = json.dumps(runner.run(cfg, tr), sort_keys=True)
+    records = [r for r in tr.records if r[1] not in REPORT_KINDS]
     h = hashlib.sha256()
     schedule = hashlib.sha256()
-    for r in tr.records:
+    for r in records:
         h.update(repr(r).encode())
         h.update(b"\n")
         if r[1] not in LEDGER_KINDS:
             schedule.update(repr(r).encode())
             schedule.update(b"\n")
     kinds: dict[str, int] = {}
-    for r in tr.records:
+    for r in records:
         kinds[r[1]] = kinds.get(r[1], 0) + 1
-    return {"summary_off": off, "summary_on": on, "trace_records": len(tr.records),
+    return {"summary_off": off, "summary_on": on, "trace_records": len(records),
             "trace_sha256": h.hexdigest(), "schedule_sha256": schedule.hexdigest(), "trace_kinds": dict(sorted(kinds.items())),
-            "trace_head": [repr(r) for r in tr.records[:40]],
-            "trace_tail": [repr(r) for r in tr.records[-20:]]}
+            "trace_head": [repr(r) for r in records[:40]],
+            "trace_tail": [repr(r) for r in records[-20:]]}
 
 
 

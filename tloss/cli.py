@@ -225,6 +225,25 @@ def _alarm_line(alarms: list) -> list[str]:
     for code in by:
         if code in ALARM_WORDS:
             lines.append(f"  {code}: {ALARM_WORDS[code]}")
+    lines += _holders_lines(alarms)
+    return lines
+
+
+HOLDERS_SHOWN = 5
+"""Pool alarms whose holders the human summary lists (the JSON has them all)."""
+
+
+def _holders_lines(alarms: list) -> list[str]:
+    """One line per pool alarm (core sets, VACs, waitlist) with who held the pools, the first few."""
+    from .metrics import holders_words
+
+    pool = [a for a in alarms if a.get("holders")]
+    lines = []
+    for a in pool[:HOLDERS_SHOWN]:
+        prog = f" ({a['program']})" if a.get("program") else ""
+        lines.append(f"  {a.get('code')} at {_num(a.get('t_s'), 1)} s{prog}: {holders_words(a['holders'])}")
+    if len(pool) > HOLDERS_SHOWN:
+        lines.append(f"  ... and {len(pool) - HOLDERS_SHOWN} more pool alarms (holders in --json)")
     return lines
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from executive.clock import TICKS_PER_SECOND
 
-__all__ = ["summarize", "YAW_LAST_N", "LEVELS", "level_word", "cpu_budget"]
+__all__ = ["summarize", "holders_dict", "holders_words", "YAW_LAST_N", "LEVELS", "level_word", "cpu_budget"]
 
 YAW_LAST_N = 5            # p64.yaw: the last 5 P64 passes (10 s, tgo ~20 s to the phase switch, M194 Fig. 5)
 
@@ -77,6 +77,8 @@ class _Tally:
         self.p64_fc: list[float] = []
         self.p64_yaw: list[tuple] = []
         self.piptime_s = None
+        self.program = None                        # the last program record's name (MODREG), for alarms
+        self.holders = None                        # (tick, code, holders dict) of a holders record not yet used
 
     def piptime(self, tick, name, data):
         self.piptime_s = data[0] / 100.0
@@ -113,9 +115,20 @@ class _Tally:
             self.fcs.append(data[1])
 
     def alarm(self, tick, name, data):
-        self.alarms.append({"code": name, "t_s": round(_s(tick), 6)})
+        entry = {"code": name, "t_s": round(_s(tick), 6), "program": self.program}
+        if self.holders is not None and self.holders[:2] == (tick, name):
+            entry["holders"] = self.holders[2]
+        self.holders = None
+        self.alarms.append(entry)
         if name == "01466" and self.first_1466 is None:
             self.first_1466 = _s(tick)
+
+    def program_(self, tick, name, data):
+        self.program = name
+
+    def holders_(self, tick, name, data):
+        """A pool alarm's holders (executive ``holders`` record), given to the alarm record that follows."""
+        self.holders = (tick, name, holders_dict(data))
 
     def restart(self, tick, name, data):
         self.restarts += 1
@@ -150,6 +163,7 @@ class _Tally:
                     "busy_ticks": busy, "idle_ticks": idle, "stolen_ticks": stolen, "elapsed_ticks": elapsed}
 
     HANDLERS = {"cpu": cpu_,
+                "program": program_, "holders": holders_,
                 "piptime": piptime, "p64_pass": p64_pass, "p64_throttle": p64_throttle, "p64_yaw": p64_yaw_,
                 "p64_handover": p64_handover_, "p66_test": p66_test, "omission": omission,
                 "throttle": throttle, "alarm": alarm, "restart": restart, "rodcomp": rodcomp,
@@ -203,6 +217,48 @@ class _Tally:
             # regression fixtures (tests/fixtures/speed); readers use summary.get("p64")
             out["p64"] = p64
         return out
+
+
+def holders_dict(data) -> dict:
+    """A ``holders`` record's data as ``{"coresets": [...], "vacs": [...]}``: per occupied core set
+    ``{coreset, job, job_id, word, prio, asleep, vac}``, per VAC area in use ``{vac, job, job_id}``."""
+    sets, vacs = data
+    names = {s[1]: s[2] for s in sets}
+    return {"coresets": [{"coreset": c, "job": n, "job_id": i, "word": w, "prio": p, "asleep": bool(a), "vac": v}
+                         for c, i, n, w, p, a, v in sets],
+            "vacs": [{"vac": v, "job": names.get(i), "job_id": i} for v, i in vacs]}
+
+
+def holders_words(h: dict) -> str:
+    """One rounded line of a pool alarm's holders, for people: jobs by name with their count, PRIO
+    (octal, as the listings write it) and how many sleep, e.g. ``core sets held by MAKEPLAY x5 (PRIO20,
+    asleep 5), SERVICER (PRIO20); VACs by SERVICER, ...``."""
+    def group(items):
+        order, by = [], {}
+        for it in items:
+            if it["job"] not in by:
+                order.append(it["job"])
+                by[it["job"]] = []
+            by[it["job"]].append(it)
+        out = []
+        for name in order:
+            its = by[name]
+            prios = sorted({it["prio"] for it in its if it.get("prio") is not None})
+            words = []
+            if prios:
+                words.append("PRIO" + "/".join(f"{p:o}" for p in prios))
+            asleep = sum(1 for it in its if it.get("asleep"))
+            if asleep:
+                words.append(f"asleep {asleep}")
+            out.append(f"{name}{f' x{len(its)}' if len(its) > 1 else ''}"
+                       + (f" ({', '.join(words)})" if words else ""))
+        return ", ".join(out)
+
+    sets = h.get("coresets") or []
+    line = f"core sets held by {group(sets)}" if sets else "no core set held"
+    vacs = h.get("vacs") or []
+    line += f"; VACs by {group(vacs)}" if vacs else "; no VAC held"
+    return line
 
 
 def summarize(records) -> dict:

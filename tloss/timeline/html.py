@@ -19,7 +19,8 @@ import json
 from executive.clock import TICKS_PER_SECOND
 
 from ..results import finite
-from .model import Timeline, cpu_class, first_seen_order
+from ..metrics import holders_words
+from .model import Timeline, alarm_words, cpu_class, first_seen_order
 
 
 def _instance_lanes(segs) -> list[list]:
@@ -65,14 +66,19 @@ def data(tl: Timeline, meta: dict | None = None) -> dict:
     marks = []
     for t, kind, name, f in tl.instants:
         if kind in ("alarm", "restart", "touchdown", "omission", "piptime"):
-            marks.append([t / S, kind, f"{kind} {name}".strip()])
+            label = f"{kind} {name}".strip()
+            if kind == "alarm" and alarm_words(f):
+                label += f" ({alarm_words(f)})"
+            marks.append([t / S, kind, label])
     passes = [{"t_s": p["tick"] / S, "job_id": p["job_id"], "elapsed_cs": p["elapsed_cs"],
                "outcome": ("omitted, 01466" if p["alarm"] else "omitted") if p["omitted"]
                else ("ok" if p["ok"] else "late"), "old_cntthrot": p["old_cntthrot"]} for p in tl.passes]
     prio = [{"t_s": p["tick"] / S, "job_id": p["job_id"], "name": p["name"],
              "old": None if p["old"] is None else f"{p['old']:o}" if isinstance(p["old"], int) else str(p["old"]),
              "new": f"{p['new']:o}" if isinstance(p["new"], int) else str(p["new"])} for p in tl.prio_changes]
-    alarms = [{"t_s": t / S, "code": name, "how": f.get("how")} for t, k, name, f in tl.instants if k == "alarm"]
+    alarms = [{"t_s": t / S, "code": name, "how": f.get("how"), "program": f.get("program"),
+               "holders": f.get("holders"), "holders_words": holders_words(f["holders"]) if f.get("holders") else None}
+              for t, k, name, f in tl.instants if k == "alarm"]
     return {"meta": meta or {}, "t0": tl.t0 / S, "t1": tl.t1 / S, "rows": rows, "marks": marks,
             "passes": passes, "prio": prio, "alarms": alarms}
 
@@ -219,7 +225,9 @@ def render(tl: Timeline, meta: dict | None = None) -> str:
     prio = _table(["t (s)", "job", "id", "old PRIO", "new PRIO"],
                   [[f"{p['t_s']:.4f}", p["name"], p["job_id"], p["old"] if p["old"] is not None else "(new)", p["new"]]
                    for p in d["prio"]])
-    alarms = _table(["t (s)", "code", "how"], [[f"{a['t_s']:.4f}", a["code"], a["how"]] for a in d["alarms"]])
+    alarms = _table(["t (s)", "code", "how", "program", "core sets and VACs held by"],
+                    [[f"{a['t_s']:.4f}", a["code"], a["how"], a["program"] or "", a["holders_words"] or ""]
+                     for a in d["alarms"]])
     n_om = sum(1 for p in d["passes"] if "omitted" in p["outcome"])
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">

@@ -10,7 +10,9 @@ Tracks:
 - ``coresets``: core-set occupancy in *lanes* (a job takes the lowest free lane at job_new and keeps
   it to job_end|flush; physical core sets move under CHANJOB, lanes do not), so the lanes in use
   are the core sets in use; ``vacs``: which job holds each VAC area (1..5);
-- instants: alarms, omissions, restarts, PIPTIME, lateness tests, touchdown, PRIOCHNG, crew;
+- instants: alarms, omissions, restarts, PIPTIME, lateness tests, touchdown, PRIOCHNG, crew; an
+  alarm's fields gain ``program`` (from the last ``program`` record, None before one) and, for a
+  pool alarm, ``holders`` (the ``holders`` record just before it, as tloss.metrics.holders_dict);
 - counters: pools in use, TLOSS %, commanded throttle %;
 - ``stolen``: the stolen processor time (counter cycles, TLOSS) as segments ``(start, end,
   fraction)``: one per burst (fraction 1) for the discrete model ("bursts"), else one per stretch of
@@ -27,10 +29,11 @@ from dataclasses import dataclass, field
 from executive.clock import ticks_to_seconds
 from executive.trace import KINDS
 
+from ..metrics import holders_dict, holders_words
 from ..results import finite
 
 __all__ = ["Timeline", "build", "cpu_class", "fields_of", "first_seen_order", "finite", "INSTANT_KINDS",
-           "stolen_model", "MAX_BURSTS"]
+           "stolen_model", "MAX_BURSTS", "alarm_words"]
 
 MAX_BURSTS = 200_000
 """At most this many bursts are drawn one by one in a window; beyond, the window's stolen time is
@@ -94,6 +97,16 @@ INSTANT_KINDS = ("alarm", "omission", "restart", "piptime", "p66_test", "touchdo
                  "crew", "dap_bailout", "flush", "task_flush")
 
 
+def alarm_words(f: dict) -> str:
+    """An alarm instant's program and holders in rounded words ('' if neither is known), e.g.
+    ``P66: core sets held by MAKEPLAY x5 (PRIO20), ...; VACs by SERVICER x2``."""
+    h = f.get("holders")
+    prog = f.get("program") or ""
+    if not h:
+        return prog
+    return (f"{prog}: " if prog else "") + holders_words(h)
+
+
 def _clip(iv, t0, t1):
     s, e = max(iv[0], t0), min(iv[1], t1)
     return (s, e) + tuple(iv[2:]) if e > s else None
@@ -116,6 +129,8 @@ class _Builder:
         self.pool_open: dict = {}
         self.counters = {"coresets": [], "vacs": [], "tasks": [], "tloss_pct": [], "throttle_pct": []}
         self.last_test: dict = {}
+        self.program = None              # the last program record's name (MODREG), given to each alarm
+        self.holders = None              # (tick, code, holders dict) of the pool alarm that follows
 
     def read(self, records) -> None:
         handlers, tl = self.HANDLERS, self.tl
@@ -232,7 +247,24 @@ class _Builder:
         p["alarm"] = bool(f.get("alarm"))
         p["old_cntthrot"] = f.get("old_cntthrot")
 
-    HANDLERS = {"hold": hold, "task_run": task_run, "task_end": task_end, "rupt": rupt, "rupt_end": rupt_end,
+    def program(self, tick, name, f):
+        self.program = name
+
+    def holders(self, tick, name, f):
+        try:
+            self.holders = (tick, name, holders_dict((f.get("coresets") or (), f.get("vacs") or ())))
+        except (TypeError, ValueError):  # a malformed record: the alarm shows no holders
+            self.holders = None
+
+    def alarm(self, tick, name, f):
+        """An alarm instant carries the program it fell in and, for a pool alarm, its holders."""
+        f["program"] = self.program
+        if self.holders is not None and self.holders[:2] == (tick, name):
+            f["holders"] = self.holders[2]
+        self.holders = None
+
+    HANDLERS = {"program": program, "holders": holders, "alarm": alarm,
+                "hold": hold, "task_run": task_run, "task_end": task_end, "rupt": rupt, "rupt_end": rupt_end,
                 "job_new": job_new, "job_end": job_end, "flush": flush, "sleep": sleep, "wake": wake,
                 "prio": prio, "pools": pools, "tloss": tloss, "throttle": throttle, "p66_test": p66_test,
                 "omission": omission}

@@ -7,14 +7,17 @@ smooth TLOSS model the stolen cycles are spread evenly and the row keeps the hol
 fraction (0-9 tenths, # all; the holder's time, stolen cycles included), the STOLEN fraction (counter
 cycles, TLOSS: 0-9 tenths, # all, blank none; bursts show as bursts once a column is shorter than
 the burst period), each interrupt vector and task (| ran), each job name (# running most of the
-column, + running, - ready, z sleeping).  Then the legend and the list of alarms and omissions.
+column, + running, - ready, z sleeping).  Then the legend and the list of alarms and omissions; a
+pool alarm (core sets, VACs, waitlist) has its program and holders on the lines under it.
 """
 from __future__ import annotations
 
 import math
+import textwrap
 
 from executive.clock import TICKS_PER_SECOND
 
+from ..metrics import holders_words
 from .model import Timeline, cpu_class, first_seen_order
 
 LABEL_W = 16
@@ -82,7 +85,7 @@ EVENT_MARKS = {"restart": "R", "alarm": "A", "omission": "O", "touchdown": "T"}
 """The 'events' row: the letter of each instant kind shown there."""
 CPU_LETTERS = {"rupt": "I", "task": "T", "dap": "D", "exec": "E", "job": "J", "idle": ".", "stolen": "S"}
 NOTE_DETAILS = {
-    "alarm": lambda f: f" ({f.get('how')})",
+    "alarm": lambda f: f" ({f.get('how')}" + (f", {f['program']})" if f.get("program") else ")"),
     "omission": lambda f: f" job {f.get('job_id')} CNTTHROT {f.get('old_cntthrot')}"
                           + (" -> 01466" if f.get("alarm") else ""),
     "touchdown": lambda f: f" vz {f.get('vz_mps')} m/s vh {f.get('vh_mps')} m/s tilt {f.get('tilt_deg')} deg",
@@ -186,6 +189,9 @@ def _note_lines(tl: Timeline, width: int) -> list[str]:
     lines = [""] if notable else []
     for t, kind, name, f in notable[:NOTES_SHOWN]:
         lines.append((f"{t / TICKS_PER_SECOND:10.4f} s  {kind:<9} {name}" + NOTE_DETAILS[kind](f))[:width])
+        if kind == "alarm" and f.get("holders"):
+            lines += textwrap.wrap(holders_words(f["holders"]), max(20, width), initial_indent=" " * 14,
+                                   subsequent_indent=" " * 16)
     if len(notable) > NOTES_SHOWN:
         lines.append(f"... and {len(notable) - NOTES_SHOWN} more")
     return lines
