@@ -243,7 +243,7 @@ def holders_words(h: dict) -> str:
         out = []
         for name in order:
             its = by[name]
-            prios = sorted({it["prio"] for it in its if it.get("prio") is not None})
+            prios = sorted({it["prio"] for it in its if isinstance(it.get("prio"), int)})
             words = []
             if prios:
                 words.append("PRIO" + "/".join(f"{p:o}" for p in prios))
