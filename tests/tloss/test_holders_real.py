@@ -142,3 +142,16 @@ def test_a_holders_record_of_the_wrong_arity_is_one_line_and_exit_2(run_1202, tm
     assert cli.main(["timeline", "--input", str(p), "--format", "text"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "holders record has 0 data fields, want 2" in err[0]
+
+
+def test_program_records_give_modreg_at_the_start_and_at_newmodex_66_only(run_1202):
+    """MODREG is 64 at the start (the hover scenarios enter P66 through STARTP66 on the first guidance
+    pass), 66 from SERVICER's STARTP66 on; erasable survives the restart, so no record after it."""
+    _, _, recs = run_1202
+    prog = [r for r in recs if r[1] == "program"]
+    assert prog[0] == (0, "program", "P64", (-1, 64))
+    assert [r[2] for r in prog] == ["P64", "P66"] and prog[1][3][1] == 66
+    names = {r[3][0]: r[2] for r in recs if r[1] == "job_new"}
+    assert names[prog[1][3][0]] == "SERVICER"
+    startp66 = next(r[0] for r in recs if r[1] == "job_new" and r[2] == "DSPMMJOB")   # NEWMODEX's display job
+    assert prog[1][0] <= startp66
