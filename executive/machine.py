@@ -113,6 +113,9 @@ class Machine(Processor, Executive, Waitlist, Restarts, Accounting):
         self._horizon = NEVER
         self._suppressed = False
         self._fold_t = 0
+        # TIME6 (processor.arm_t6): the tick of the pending T6RUPT request, or None when TIME6 is stopped
+        self.t6_at: int | None = None
+        self._t6_gen = 0
         for t, f in tloss.changes():
             # each TLOSS change is recorded at its own tick (records stay in tick order)
             if t <= self.env._now:

@@ -21,7 +21,7 @@ activity's generator until it asks for processor time, then schedules the end of
 from __future__ import annotations
 
 from . import heap
-from .clock import TICKS_PER_CS
+from .clock import TICKS_PER_CS, time6_fire_tick
 from .activities import Activity, Restart
 from .heap import Wake
 from .ops import CHK, END, INH, JASK, PRIO, REL, SLEEP, W
@@ -321,6 +321,32 @@ class Processor:
         ev.callbacks.append(fire)
         pnext[vector] = first
         self._set_horizon()
+
+    def arm_t6(self, counts: int) -> int:
+        """TIME6 := ``counts`` (> 0) and the counter enabled (channel 13 bit 15), now: a one-shot timer that
+        requests T6RUPT at the exact tick ``executive.clock.time6_fire_tick`` gives (returned).  Arming
+        again replaces the pending request; the counter stops when it fires (T6-RUPT_PROGRAMS p.1395).
+
+        The request is an ordinary heap event and not part of the interrupt horizon, so runs that never
+        arm TIME6 take exactly the dispatcher path they took before it existed."""
+        if counts <= 0:
+            raise ValueError(f"TIME6 must be loaded with a positive count, not {counts}")
+        t = time6_fire_tick(self.env._now, counts)
+        g = self._t6_gen = self._t6_gen + 1
+        self.t6_at = t
+        self._push(t, Wake(g, self._t6_fire))
+        return t
+
+    def disarm_t6(self) -> None:
+        """Channel 13 bit 15 cleared: TIME6 stops; a request not yet made is not made."""
+        self._t6_gen += 1
+        self.t6_at = None
+
+    def _t6_fire(self, ev) -> None:
+        if ev._value != self._t6_gen or self.halted:
+            return
+        self.t6_at = None
+        self.request("T6")
 
     def _set_horizon(self) -> None:
         h = self._t3_at
