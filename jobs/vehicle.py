@@ -76,3 +76,12 @@ class VehicleIO:
 
     def dap_pass(self) -> None:
         self.catch_up().dap_pass()
+
+    # the rigid-body plant (ATT_MODEL = "rigidbody"): what the DAP writes to the LGC's output channels
+    def write_jets(self, ch5: int | None = None, ch6: int | None = None) -> None:
+        """WRITE CHAN5 / CHAN6 now: the RCS jets (bits 1-8)."""
+        self.catch_up().set_jet_channels(ch5, ch6)
+
+    def write_channel12(self, word: int) -> None:
+        """The trim-gimbal drive bits 9-12 of channel 12, now."""
+        self.catch_up().set_channel12(word)

@@ -28,13 +28,26 @@ API (times in s, SI units; all deterministic for a given rng):
   manual_thrust_N), state() -> surface-relative dict for logging.
   nominal_thrust_N (F_NOM, what thrust percentages are of), default_mass_kg (MASS0), body_rate_q (the
   pitch rate now, rad/s): accessors, so that callers need not read the parameter table ``p``.
-Attitude model (documented approximation of the DAP, guidance_math.md 6.7): per body axis a rate-limited,
+Attitude models (plant.toml ATT_MODEL, or params["ATT_MODEL"]):
+
+"rigidbody": the LM as a rigid body (guidance/plant/rigidbody.py: quaternion attitude, full inertia tensor
+  from the 1/ACCS fits, the 16 RCS jets of jets.py, the DPS offset torque of the trim gimbal, an optional
+  disturbance torque), driven by what the DAP writes: ``set_jet_channels(ch5, ch6)`` (channels 5 and 6),
+  ``set_channel12(word)`` (trim-gimbal drive bits 9-12), ``set_disturbance(...)``.  The thrust direction is the
+  rigid body's (its trim-gimbal angles included); the gimbal angles (CDUs) are its IMU angles; mass and the
+  step's mean thrust are handed to it on every step.  The DAP itself is not here: the machine runs it
+  (tasks/dap.py, guidance/dap/), so ``dap_pass()`` does nothing in this model, and the DAP's cells
+  (CDUD, DELCDU ...) live in the DAP's state, not in the plant.  This is the default of a machine run
+  (tloss/scenario.py [options] attitude); a bare ``LM()`` without a DAP keeps the approximation below.
+
+"approximation" (alias "rcs"; the plant.toml default, used by the ideal-timing harnesses guidance/ideal.py and
+guidance/memo143.py that have no DAP of their own): a documented approximation of the DAP, guidance_math.md 6.7: per body axis a rate-limited,
 acceleration-limited tracker of the ramped CDUD minus the FINDCDUW lag angle: inside the deadband the DAP
 nulls the rate error to the commanded rate; outside it flies the time-optimal switching curve
 w_des = wD - sign(e) sqrt(2 alpha (|e| - db)); jet on-time modulation is represented by the
 average acceleration over the 0.1-s pass, |u| <= alpha = JET_ACCEL_FACTOR * 1JACC(mass).
 
-Optional trim-gimbal model, ATT_MODEL = "gts" (default "rcs" is exactly the model above).  P (yaw) stays the
+Optional trim-gimbal approximation, ATT_MODEL = "approximation-gts" (alias "gts"; "approximation" is exactly the model above).  P (yaw) stays the
 RCS tracker.  Q and R (pitch, roll) take their angular acceleration mainly from the DPS thrust-offset torque:
   alpha_Q = F L sin(g_q) / I_Q,  alpha_R = F L sin(g_r) / I_R   (plus THRUST_OFFSET_Z / -THRUST_OFFSET_Y),
   I = GTS_TORQUE_PER_JET / 1JACC(mass) (1/ACCS: ACCDOT = T L 1JACC / TORKJET1), L = GTS_LEVER_TABLE(mass);
@@ -57,6 +70,11 @@ from importlib import resources
 from math import sin, cos, sqrt, exp, radians, degrees, acos
 
 from ..vec import add, sub, scale, dot, cross, norm, sm_to_nb, wrap_pi
+from .rigidbody import RigidBody
+
+ATT_MODELS = {"rigidbody": "rigidbody", "approximation": "approximation", "rcs": "approximation",
+              "approximation-gts": "approximation-gts", "gts": "approximation-gts"}
+"""ATT_MODEL names and the model each selects ("rcs" and "gts" are the approximations' former names)."""
 
 
 def load_plant_params() -> dict:
@@ -146,10 +164,18 @@ class LM:
         self._wl = radians(p["ATT_RATE_LIMIT"])
         self._kpipa = 1.0 / p["PIPA_PULSE"]
         # optional trim-gimbal pitch/roll model (module docstring); "rcs" leaves all of this unused
-        model = p.get("ATT_MODEL", "rcs")
-        if model not in ("rcs", "gts"):
-            raise ValueError(f"ATT_MODEL must be 'rcs' or 'gts', not {model!r}")
-        self._gts = model == "gts"
+        model = p.get("ATT_MODEL", "approximation")
+        if model not in ATT_MODELS:
+            raise ValueError(f"ATT_MODEL must be one of {', '.join(sorted(ATT_MODELS))}, not {model!r}")
+        self.att_model = ATT_MODELS[model]
+        self._gts = self.att_model == "approximation-gts"
+        self._rb = None
+        if self.att_model == "rigidbody":
+            # RIGIDBODY: overrides of rigidbody.toml values by name (GIMBAL_CG_ANGLES, INERTIA_SCALE ...)
+            self._rb = RigidBody(p.get("RIGIDBODY"), mass_kg=self.mass, cdu_rad=self.gim, t_s=0.0)
+            self.gim = self._rb.imu_gimbal_angles()
+            self.cdud_ = self.gim
+            self._dir = self._rb.thrust_direction_sm()
         if self._gts:
             self._off0 = self.off
             self._gd = (0.0, 0.0)          # trim-gimbal angles (g_q, g_r), rad
@@ -252,6 +278,8 @@ class LM:
         """One DAP pass at the current time: CDUD += DELCDU; pick jet accelerations for the next 0.1 s."""
         if cmd is not None:
             self.dap_load(cmd)
+        if self._rb is not None:
+            return                              # the machine's DAP commands the rigid body (set_jet_channels ...)
         if self.idle or self.touchdown is not None:
             self.u = (0.0, 0.0, 0.0)
             if self._gts:
@@ -294,7 +322,42 @@ class LM:
             u.append(min(max(ui, -a), a))
         self.u = (u[0], u[1], u[2])
 
-    # ------------------------------------------------- trim gimbal (ATT_MODEL = "gts")
+    # ------------------------------------------------- rigid body (ATT_MODEL = "rigidbody")
+    @property
+    def rigid_body(self):
+        """The guidance.plant.rigidbody.RigidBody of the "rigidbody" model (None in the approximations)."""
+        return self._rb
+
+    def _need_rb(self, what: str):
+        if self._rb is None:
+            raise ValueError(f"{what} needs ATT_MODEL = 'rigidbody' (this LM uses {self.att_model!r})")
+        return self._rb
+
+    def set_jet_channels(self, ch5: int | None = None, ch6: int | None = None) -> None:
+        """The LGC writes channel 5 and/or 6 (RCS jets, bits 1-8) now; no jet fires after touchdown."""
+        rb = self._need_rb("set_jet_channels")
+        if self.touchdown is not None:
+            ch5 = 0 if ch5 is not None else None
+            ch6 = 0 if ch6 is not None else None
+        rb.set_channels(ch5, ch6)
+
+    def set_channel12(self, word: int) -> None:
+        """The LGC writes the trim-gimbal drive bits 9-12 of channel 12 now."""
+        self._need_rb("set_channel12").set_channel12(word)
+
+    def set_disturbance(self, **kw) -> None:
+        """External body torque (RigidBody.set_disturbance: constant_nm, amplitude_nm, period_s, phase_rad)."""
+        self._need_rb("set_disturbance").set_disturbance(**kw)
+
+    def jets_on(self) -> frozenset:
+        """The RCS jets now firing (empty in the approximations)."""
+        return self._rb.jets_on() if self._rb is not None else frozenset()
+
+    def body_rates(self) -> tuple:
+        """Body rates (P, Q, R), rad/s."""
+        return self.w
+
+    # ------------------------------------------------- trim gimbal (ATT_MODEL = "approximation-gts")
     def _gts_geom(self):
         """Engine pivot-CG lever L (m) and Q, R inertias (kg m^2) at the current mass."""
         p = self.p
@@ -310,7 +373,10 @@ class LM:
         self._g_inertia = (tj / jq, tj / jr)
 
     def trim_gimbal_deg(self):
-        """Trim-gimbal angles (g_q, g_r) in degrees (0, 0 in the default "rcs" model)."""
+        """Trim-gimbal angles (g_q, g_r) in degrees (0, 0 in the "approximation" model)."""
+        if self._rb is not None:
+            g = self._rb.gimbal_angles()
+            return (degrees(g[0]), degrees(g[1]))
         if not self._gts:
             return (0.0, 0.0)
         return (degrees(self._gd[0]), degrees(self._gd[1]))
@@ -461,24 +527,33 @@ class LM:
         f1 = fc1 - sl * tau + c0 * ex
         favg = 0.5 * (fc0 + fc1) - sl * tau + c0 * tau / h * (1.0 - ex)
         self.f = f1
-        # --- attitude (constant jet acceleration over the step, rate limited)
-        w0 = self.w
-        u = self._gts_step(h, favg) if self._gts else self.u
-        wl = self._wl
-        w1 = (min(max(w0[0] + u[0] * h, -wl), wl), min(max(w0[1] + u[1] * h, -wl), wl),
-              min(max(w0[2] + u[2] * h, -wl), wl))
-        wm_ = ((w0[0] + w1[0]) * 0.5, (w0[1] + w1[1]) * 0.5, (w0[2] + w1[2]) * 0.5)
-        g = self.gim
-        so, co, cm = sin(g[0]), cos(g[0]), cos(g[2])
-        sm = sin(g[2])
-        ydot = (co * wm_[1] - so * wm_[2]) / cm
-        zdot = so * wm_[1] + co * wm_[2]
-        xdot = wm_[0] - sm * ydot
-        gim1 = (wrap_pi(g[0] + xdot * h), wrap_pi(g[1] + ydot * h), wrap_pi(g[2] + zdot * h))
-        self.gim = gim1
-        self.w = w1
         d0 = self._dir
-        d1 = self._thrust_dir(gim1)
+        rb = self._rb
+        if rb is not None:
+            # --- attitude: the rigid body under the jets, the offset torque at this step's mean thrust
+            rb.advance(self.t + h, thrust_n=favg, mass_kg=self.mass)
+            self.gim = rb.imu_gimbal_angles()
+            self.w = rb.rates()
+            d1 = rb.thrust_direction_sm()
+            self._nbc = None
+        else:
+            # --- attitude (constant jet acceleration over the step, rate limited)
+            w0 = self.w
+            u = self._gts_step(h, favg) if self._gts else self.u
+            wl = self._wl
+            w1 = (min(max(w0[0] + u[0] * h, -wl), wl), min(max(w0[1] + u[1] * h, -wl), wl),
+                  min(max(w0[2] + u[2] * h, -wl), wl))
+            wm_ = ((w0[0] + w1[0]) * 0.5, (w0[1] + w1[1]) * 0.5, (w0[2] + w1[2]) * 0.5)
+            g = self.gim
+            so, co, cm = sin(g[0]), cos(g[0]), cos(g[2])
+            sm = sin(g[2])
+            ydot = (co * wm_[1] - so * wm_[2]) / cm
+            zdot = so * wm_[1] + co * wm_[2]
+            xdot = wm_[0] - sm * ydot
+            gim1 = (wrap_pi(g[0] + xdot * h), wrap_pi(g[1] + ydot * h), wrap_pi(g[2] + zdot * h))
+            self.gim = gim1
+            self.w = w1
+            d1 = self._thrust_dir(gim1)
         self._dir = d1
         dm = (d0[0] + d1[0], d0[1] + d1[1], d0[2] + d1[2])            # add, then scale(1 / norm)
         kn = 1.0 / sqrt(dm[0] * dm[0] + dm[1] * dm[1] + dm[2] * dm[2])
