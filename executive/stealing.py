@@ -18,6 +18,9 @@ Models:
 - ``counter_sources(sources)``: counter inputs given as increments per second (1 MCT each), each
   switched on and off at given times: a piecewise-constant ``Profile`` (two radar CDUs at 6,400/s
   each steal exactly 12,800 x 12 / 1,024,000 = 15 %);
+- ``counter_train(base, cell_ticks, counts)``: a constant base plus counter increments given per cell of
+  ``cell_ticks`` (``counts[k]`` increments, 1 MCT each, spread evenly over cell k): the CDU counts an
+  open-loop attitude offset moves every 10 ms (tloss/scenario.py [disturbance]);
 - ``Bursts(n_mct, period, phase)``: ``n_mct`` MCT stolen in one block every ``period`` ticks, the
   discrete counterpart used to validate the smooth models.
 """
@@ -30,7 +33,7 @@ from decimal import Decimal
 
 from .clock import TICKS_PER_MCT, TICKS_PER_SECOND
 
-__all__ = ["as_fraction", "Constant", "Profile", "counter_sources", "Bursts"]
+__all__ = ["as_fraction", "Constant", "Profile", "counter_sources", "counter_train", "Bursts"]
 
 
 def as_fraction(x) -> Fraction:
@@ -160,7 +163,10 @@ class Profile:
             t = tt + math.ceil((x - at) / (1 - ft))
             return max(t, t0)
         lo = t0
-        for ta, tb, fa, fb, a in self._segs:
+        segs = self._segs
+        first = bisect.bisect_right(self._starts, t0) - 1     # segments ending at or before t0 cannot hold x
+        for i in range(first if first > 0 else 0, len(segs)):
+            ta, tb, fa, fb, a = segs[i]
             if tb <= t0:
                 continue
             a_end = a + (tb - ta) * (1 - (fa + fb) / 2)
@@ -263,6 +269,40 @@ def counter_sources(sources) -> Profile | Constant:
             pts.append((t, prev))
         pts.append((t, f))
         prev = f
+    return Profile(pts)
+
+
+def counter_train(base, cell_ticks: int, counts) -> Profile | Constant:
+    """``base`` (a ``Constant``) plus counter increments per cell: cell k = [k cell_ticks, (k+1) cell_ticks)
+    carries ``counts[k]`` increments of 1 MCT each, taken evenly over the cell; after the last cell the
+    base alone.  Consecutive cells with equal counts are one step of the resulting ``Profile``."""
+    if not isinstance(base, Constant):
+        raise ValueError("a counter train can only be added to a constant stolen fraction")
+    cell_ticks = int(cell_ticks)
+    if cell_ticks <= 0:
+        raise ValueError("counter-train cells must be a positive number of ticks")
+    f0 = base.f
+    pts = []
+    prev = None
+    n_cells = 0
+    for k, n in enumerate(counts):
+        n = int(n)
+        if n < 0:
+            raise ValueError("a counter train cannot have negative counts")
+        n_cells = k + 1
+        if n == prev:
+            continue
+        f = f0 + Fraction(n * TICKS_PER_MCT, cell_ticks)
+        t = k * cell_ticks
+        if pts:
+            pts.append((t, pts[-1][1]))
+        pts.append((t, f))
+        prev = n
+    if not pts or (len(pts) == 1 and pts[0][1] == f0):
+        return base
+    end = n_cells * cell_ticks
+    pts.append((end, pts[-1][1]))
+    pts.append((end, f0))
     return Profile(pts)
 
 

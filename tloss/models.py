@@ -8,13 +8,16 @@ names the one percentage a summary reports for it.
 from __future__ import annotations
 
 from executive.clock import TICKS_PER_MCT, TICKS_PER_SECOND, ms_to_ticks, seconds_to_ticks
-from executive.stealing import Bursts, Constant, Profile, as_fraction, counter_sources
+from executive.stealing import Bursts, Constant, Profile, as_fraction, counter_sources, counter_train
 
-__all__ = ["tloss_model", "tloss_percent_label"]
+__all__ = ["tloss_model", "tloss_percent_label", "cdu_offset_model"]
 
 
 def tloss_model(t: dict):
-    """The stolen-time model of a validated [tloss] table (``percent``, ``profile``, ``sources`` or ``bursts``)."""
+    """The stolen-time model of a validated [tloss] table (``percent``, ``profile``, ``sources`` or ``bursts``;
+    with ``cdu_offset`` the counter cycles of the open-loop CDU offset are added: tloss/scenario.py)."""
+    if "cdu_offset" in t:
+        return cdu_offset_model(t)
     if "percent" in t:
         return Constant(as_fraction(repr(float(t["percent"]))) / 100)
     if "profile" in t:
@@ -25,6 +28,17 @@ def tloss_model(t: dict):
                                 for s in t["sources"]])
     b = t["bursts"]
     return Bursts(b["mct"], ms_to_ticks(b["period_ms"]), ms_to_ticks(b["phase_ms"]))
+
+
+def cdu_offset_model(t: dict):
+    """A constant percent plus one counter cycle per CDU count the open-loop offset moves (every update)."""
+    from guidance.plant.disturbance import CduOffset
+
+    c = t["cdu_offset"]
+    offset = CduOffset(c["amplitude_deg"], tuple(c["periods_s"]), c["update_ms"] / 1000.0)
+    cell = ms_to_ticks(c["update_ms"])
+    n = -(-seconds_to_ticks(c["until_s"]) // cell) + 1
+    return counter_train(Constant(as_fraction(repr(float(t["percent"]))) / 100), cell, offset.moves(n))
 
 
 def tloss_percent_label(t: dict):

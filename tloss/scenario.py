@@ -22,6 +22,17 @@ Format (every table optional except [scenario]):
     lrbypass = false              # LRBYPASS: no radar reads, radar jobs or R12 processing
     flundisp = false              # FLUNDISP: P66 passes end without a display
     job_cost_scale = 1.0          # multiplies every [jobs] cost (sensitivity)
+    attitude = "approximation"    # "rigidbody": rigid-body LM flown by the LM131R1 DAP (tasks/dap.py)
+    dap_deadband_deg = 1.0        # DB for the DAP (rigidbody only); default: the program's own (0.3 in P64/P66)
+
+    [disturbance]                 # validation disturbances of the attitude loop (rigidbody only)
+    cdu_offset = { amplitude_deg = 1.5, periods_s = [7.0, 11.0, 13.0], update_ms = 10.0 }
+        # open loop: A sin(2 pi t / T) added per CDU axis (X, Y, Z) to the readings the DAP sees, updated
+        # every update_ms; every CDU count it moves costs one counter cycle (1 MCT) of stolen time, so
+        # [tloss] must then be a constant percent (the validated [tloss] carries it as cdu_offset)
+    torque = { constant_nm = [0.0, 0.0, 0.0], amplitude_nm = [0.0, 200.0, 0.0], period_s = [1.0, 11.0, 1.0],
+               phase_deg = [0.0, 0.0, 0.0] }
+        # closed loop: a body torque c + a sin(2 pi t / T + phase) per axis (P, Q, R) on the rigid body
 
     [padload]                     # overrides, listing names: TAUHZ = 5.0, "2LATE466" = 150 ...
 
@@ -63,11 +74,19 @@ from .errors import InputError
 
 BUILTIN = Path(__file__).parent / "scenarios"
 
-_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64"}
+_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64", "disturbance"}
 _SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "seed"}
 _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
          "manual_thrust_N"}
-_OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
+_OPTS = {"lrbypass", "flundisp", "job_cost_scale", "attitude", "dap_deadband_deg"}
+ATTITUDE_MODELS = ("rigidbody", "approximation")
+"""[options] attitude: the plant's attitude model and the DAP that flies it (guidance/plant/lm.py ATT_MODEL):
+'rigidbody' = the rigid body under the LM131R1 DAP (tasks/dap.py, guidance/dap/); 'approximation' = the
+former per-axis tracker with the fixed-cost DAP stand-in."""
+DEFAULT_ATTITUDE = "approximation"
+_DIST = {"cdu_offset", "torque"}
+_CDU_OFFSET = {"amplitude_deg", "periods_s", "update_ms"}
+_TORQUE = {"constant_nm", "amplitude_nm", "period_s", "phase_deg"}
 _ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click"}
 _P64 = {"config", "fix", "quant_mode", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
         "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
@@ -170,6 +189,15 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             oo[k] = opts[k]
     if "job_cost_scale" in opts:
         oo["job_cost_scale"] = _num(opts["job_cost_scale"], "options.job_cost_scale", 0, 10, lo_open=True)
+    att = opts.get("attitude", DEFAULT_ATTITUDE)
+    if att not in ATTITUDE_MODELS:
+        raise InputError(f"options.attitude must be one of {', '.join(ATTITUDE_MODELS)}, not {att!r}")
+    if att != DEFAULT_ATTITUDE:
+        oo["attitude"] = att
+    if "dap_deadband_deg" in opts:
+        if att != "rigidbody":
+            raise InputError("options.dap_deadband_deg needs options.attitude = 'rigidbody' (the LM131R1 DAP)")
+        oo["dap_deadband_deg"] = _num(opts["dap_deadband_deg"], "options.dap_deadband_deg", 0, 5, lo_open=True)
     out["options"] = oo
     pl = raw.get("padload", {})
     if not isinstance(pl, dict):
@@ -180,6 +208,17 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
         _num(v, f"padload.{k}")
     out["padload"] = dict(pl)
     out["tloss"] = _tloss(raw.get("tloss", {"percent": 0.0}), out["duration_s"])
+    if "disturbance" in raw:               # only then: configs without one stay as they were
+        dist = _disturbance(raw["disturbance"])
+        if oo.get("attitude", DEFAULT_ATTITUDE) != "rigidbody":
+            raise InputError("[disturbance] needs options.attitude = 'rigidbody' (the LM131R1 DAP on the rigid body)")
+        out["disturbance"] = dist
+        if "cdu_offset" in dist:
+            if "percent" not in out["tloss"]:
+                raise InputError("disturbance.cdu_offset adds its CDU counter cycles to the stolen time: "
+                                 "[tloss] must then be a constant percent")
+            # the stolen-time model includes the offset's counter cycles (tloss/models.py tloss_model)
+            out["tloss"]["cdu_offset"] = dict(dist["cdu_offset"], until_s=out["duration_s"])
     crew = raw.get("crew", [])
     if not isinstance(crew, list):
         raise InputError("[[crew]] must be an array of tables")
@@ -235,6 +274,44 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             raise InputError(f"program {prog} has no P64 data, so the scenario cannot start in P64 "
                              f"(programs with P64 data: {', '.join(with_p64)})")
         out["p64"] = _p64(raw["p64"])
+    return out
+
+
+def _triple(v, what: str, lo=None, hi=None, lo_open=False) -> list:
+    if not isinstance(v, list) or len(v) != 3:
+        raise InputError(f"{what} must be a list of three numbers")
+    return [_num(x, what, lo, hi, lo_open=lo_open) for x in v]
+
+
+def _disturbance(t) -> dict:
+    """[disturbance]: the open-loop CDU offset and the closed-loop torque (guidance/plant/disturbance.py)."""
+    _keys(t, _DIST, "disturbance")
+    out = {}
+    if "cdu_offset" in t:
+        c = t["cdu_offset"]
+        _keys(c, _CDU_OFFSET, "disturbance.cdu_offset")
+        if "amplitude_deg" not in c:
+            raise InputError("disturbance.cdu_offset needs amplitude_deg")
+        upd = _num(c.get("update_ms", 10.0), "disturbance.cdu_offset.update_ms", 0, 1000, lo_open=True)
+        if (upd * TICKS_PER_MS) != int(upd * TICKS_PER_MS) or int(upd * TICKS_PER_MS) % TICKS_PER_MS:
+            raise InputError("disturbance.cdu_offset.update_ms must be a whole number of milliseconds")
+        out["cdu_offset"] = {"amplitude_deg": _num(c["amplitude_deg"], "disturbance.cdu_offset.amplitude_deg", 0, 20),
+                             "periods_s": _triple(c.get("periods_s", [7.0, 11.0, 13.0]),
+                                                  "disturbance.cdu_offset.periods_s", 0, 1e4, lo_open=True),
+                             "update_ms": upd}
+    if "torque" in t:
+        q = t["torque"]
+        _keys(q, _TORQUE, "disturbance.torque")
+        tq = {"constant_nm": _triple(q.get("constant_nm", [0.0, 0.0, 0.0]), "disturbance.torque.constant_nm",
+                                     -1e5, 1e5),
+              "amplitude_nm": _triple(q.get("amplitude_nm", [0.0, 0.0, 0.0]), "disturbance.torque.amplitude_nm",
+                                      -1e5, 1e5),
+              "period_s": _triple(q.get("period_s", [1.0, 1.0, 1.0]), "disturbance.torque.period_s", 0, 1e4,
+                                  lo_open=True),
+              "phase_deg": _triple(q.get("phase_deg", [0.0, 0.0, 0.0]), "disturbance.torque.phase_deg", -360, 360)}
+        out["torque"] = tq
+    if not out:
+        raise InputError("[disturbance] needs cdu_offset and/or torque")
     return out
 
 
