@@ -96,6 +96,22 @@ _K = [
     Kind("crew", ("what",), True, "a crew input from the scenario's event script"),
     Kind("touchdown", ("vz_mps", "vh_mps", "tilt_deg"), True, "a footpad reached the surface"),
     Kind("dap_bailout", (), True, "T5RUPT found the DAP still running"),
+    Kind("dap_pass", ("entry_tick", "mct", "front_mct", "gts", "path"), True,
+         "one LM131R1 DAP pass (tasks/dap.py) ended with its jask: T5RUPT taken at `entry_tick`; `mct` = the "
+         "processor time the pass was charged from the T5RUPT entry (hardware entry included) to the end of "
+         "its jask, interrupt front end plus jask, in MCT (stolen cycles and any interrupt that preempted the "
+         "jask not included: they are not the pass's work); `front_mct` the inhibited front end's share; "
+         "gts: the Q,R axes ran the trim-gimbal law this pass; path: the costed segments the code took, "
+         "joined by '+'"),
+    Kind("t6rupt", ("request_tick", "axis"), True,
+         "a T6RUPT (DOT6RUPT -> T6JOB) ran: TIME6 requested it at `request_tick` (the service latency is "
+         "this record's tick minus it); axis = the jet-list event it performed: 'P' (channel 6 := NEXTP), "
+         "'U' or 'V' (that axis's bits of channel 5)"),
+    Kind("jets", ("ch5", "ch6", "by"), True,
+         "the RCS jet channels changed: channel 5 and 6 words (bits 1-8, jets as guidance/plant/jets.py) "
+         "after a write by `by` ('PAXIS' a DAP pass, 'T6' a T6RUPT, 'OFF' DAP shutdown or restart)"),
+    Kind("gimbal", ("pitch", "roll"), True,
+         "the trim-gimbal drive bits of channel 12 changed: pitch, roll each -1, 0 or +1 (bits 9/10, 11/12)"),
     Kind("cpu", ("level", "ticks", "window_start", "window_end"), True,
          "the CPU ledger of one accounting window (executive.accounting): activity `name` (a job, "
          "'TASK:<task>', 'RUPT:<vector>', 'JASK:T5', 'EXEC' for Executive overhead, 'DUMMYJOB', 'STOLEN') "

@@ -38,7 +38,12 @@ def program_names() -> list[str]:
 class FlightProgram:
     """State of the flight program outside erasable guidance cells: displays, radar, DAP, crew I/O."""
 
-    def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False):
+    def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False,
+                 attitude: str = "approximation", dap_deadband_deg: float | None = None, cdu_offset=None):
+        """``attitude``: "approximation" (the fixed-cost DAP stand-in flying the plant's approximate attitude)
+        or "rigidbody" (the LM131R1 DAP, tasks/dap.py, flying an LM with ATT_MODEL = "rigidbody");
+        ``dap_deadband_deg`` overrides the program's deadband; ``cdu_offset`` (guidance.plant.disturbance
+        .CduOffset) is added to the CDUs the DAP reads."""
         self.m = m
         self.name = name
         self.revision = revisions.get(name)
@@ -58,6 +63,12 @@ class FlightProgram:
         self.touchdown_seen = False
         self.first_pass_done = False
         self.p64 = None                # jobs.p64.P64Machine when the run starts in P64 (high gate)
+        self.dap = None                # tasks.dap.Dap: the LM131R1 DAP (attitude = "rigidbody")
+        if attitude == "rigidbody":
+            self.dap = _lm131r1_dap(m, self, pad, e, lm, dap_deadband_deg, cdu_offset)
+            self.vehicle.dap = self.dap
+        elif attitude != "approximation":
+            raise ValueError(f"attitude must be 'rigidbody' or 'approximation', not {attitude!r}")
         for mod in (servicer, p66, displays, radar, readaccs, r10r11, rodtask, dap, periodic, crew):
             mod.register(m, self)
         m.on_restart = self._goprog3
@@ -69,4 +80,21 @@ class FlightProgram:
         self.e.RODFLAG = False
         self.flashing.forget()
         self.t5adr = "DAPIDLER"
-        self.vehicle.dap_idle(True)
+        if self.dap is not None:
+            dap.restart(self)
+        else:
+            self.vehicle.dap_idle(True)
+
+
+def _lm131r1_dap(m, fp, pad, e, lm, deadband_deg, cdu_offset):
+    """The LM131R1 DAP at the start of the run, on the plant's CDUs, mass and thrust (tasks.dap.initial_state)."""
+    from math import radians
+
+    from guidance.dap.state import rad_to_cdu
+
+    if lm.att_model != "rigidbody":
+        raise ValueError("the LM131R1 DAP flies the rigid-body plant: LM params ATT_MODEL = 'rigidbody'")
+    cdu = [rad_to_cdu(a) for a in lm.cdus()]
+    state = dap.initial_state(cdu, lm.mass_kg, lm.thrust_N, "P66" if fp.p64 is None else "P64",
+                              None if deadband_deg is None else radians(deadband_deg))
+    return dap.Dap(m, fp, state, cdu_offset)

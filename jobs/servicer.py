@@ -1,10 +1,12 @@
 """The SERVICER job (PRIO20, FINDVAC, started by READACCS every 2 s): average-G navigation, the landing
-radar logic, COPYCYCL under INHINT, then LUNLAND's guidance dispatch (LM131R1 SERVICER.agc pp.855-872).
+radar logic, COPYCYCL under INHINT, SERVOUT (with the LM131R1 DAP: USEQRJTS and 1/ACCS, tasks/dap.py), then
+LUNLAND's guidance dispatch (LM131R1 SERVICER.agc pp.855-872).
 """
 from __future__ import annotations
 
 from executive import ops
 from guidance import servicer as nav
+from tasks.dap import servicer_accs
 from tasks.phases import phase_5_servicer
 
 from .p66 import lunland
@@ -33,6 +35,9 @@ def servicer(m, job, fp):
     yield m.w("jobs", "COPYCYCL")
     nav.copycycl(e, pad)
     yield ops.REL_OP
+    if fp.dap is not None:
+        # SERVOUT: USEQRJTS and 1/ACCS by BANKCALL (SERVICER p.857-858), before AVGEXIT: job work at PRIO 20
+        yield from servicer_accs(m, fp)
     yield m.w("jobs", "SERVOUT_TAIL", interp=True)
     yield from lunland(m, job, fp)
 

@@ -16,11 +16,12 @@ __all__ = ["VehicleIO"]
 class VehicleIO:
     """The vehicle as the flight program reaches it, kept in step with the machine's clock."""
 
-    __slots__ = ("lm", "_env")
+    __slots__ = ("lm", "_env", "dap")
 
     def __init__(self, lm, env):
         self.lm = lm
         self._env = env
+        self.dap = None         # tasks.dap.Dap when the LM131R1 DAP flies the plant: it owns CDUD, DELCDU ...
 
     def catch_up(self):
         """The plant brought up to the machine's present instant (returned)."""
@@ -39,6 +40,9 @@ class VehicleIO:
         return self.catch_up().cdus()
 
     def cdud(self):
+        """CDUXD, CDUYD, CDUZD (rad): the DAP's desired gimbal angles."""
+        if self.dap is not None:
+            return self.dap.cdud()
         return self.catch_up().cdud()
 
     def radar(self) -> dict:
@@ -66,12 +70,23 @@ class VehicleIO:
         return 100.0 * force_n / self.lm.nominal_thrust_N
 
     def dap_load(self, cmd) -> None:
+        """FINDCDUW's writes into the DAP's cells (DELCDU, OMEGAD, lag angles)."""
+        if self.dap is not None:
+            self.dap.load(cmd)
+            return
         self.catch_up().dap_load(cmd)
 
     def dap_stoprate(self) -> None:
+        if self.dap is not None:
+            self.dap.stoprate()
+            return
         self.catch_up().dap_stoprate()
 
     def dap_idle(self, flag: bool = True) -> None:
+        """T5ADR := DAPIDLER (flag True)."""
+        if self.dap is not None:
+            self.dap.idle(flag)
+            return
         self.catch_up().dap_idle(flag)
 
     def dap_pass(self) -> None:

@@ -160,7 +160,26 @@ def human_summary(s: dict) -> str:
     lines.append(f"cpu: busy {pc(cpu.get('busy'))}, idle {pc(cpu.get('idle'))}, "
                  f"stolen {pc(cpu.get('stolen'))}; largest throttle step "
                  f"{(g('throttle') or {}).get('max_step_pct')} %")
+    dap = g("dap")
+    if dap:
+        lines.append(dap_line(dap, g("sim_end_s")))
     return "\n".join(lines) + "\n"
+
+
+def dap_line(dap: dict, sim_end_s) -> str:
+    """The DAP summary in one line: passes and their cost, T6RUPTs and jet firings (per minute), GTS, overruns."""
+    minutes = (sim_end_s or 0.0) / 60.0
+
+    def per_min(n):
+        return f"{n / minutes:.0f}/min" if minutes > 0 else "?"
+
+    def r(x):
+        return "?" if x is None else f"{x:.0f}"
+
+    return (f"DAP: {dap.get('passes')} passes of {r(dap.get('mct_min'))}-{r(dap.get('mct_max'))} MCT "
+            f"(mean {r(dap.get('mct_mean'))}), {dap.get('gts_passes')} on the trim gimbal; "
+            f"{dap.get('t6rupts')} T6RUPTs ({per_min(dap.get('t6rupts', 0))}), {dap.get('rcs_firings')} jet "
+            f"firings ({per_min(dap.get('rcs_firings', 0))}); overruns {dap.get('overruns')}")
 
 
 def trace_text(records, path: str, meta: dict) -> str:

@@ -39,6 +39,7 @@ class _Tally:
         self.p64_fc: list[float] = []
         self.p64_yaw: list[tuple] = []
         self.piptime_s = None
+        self.dap = _DapTally()
 
     def piptime(self, tick, name, data):
         self.piptime_s = data[0] / 100.0
@@ -143,12 +144,62 @@ class _Tally:
             "throttle": {"max_step_pct": max(steps) if steps else 0.0,
                          "min_pct": min(fcs) if fcs else None, "max_pct": max(fcs) if fcs else None},
         }
+        dap = self.dap.summary()
+        if dap is not None:
+            # only runs of the LM131R1 DAP (options.attitude = "rigidbody") carry the key
+            out["dap"] = dap
         p64 = self.p64()
         if p64 is not None:
             # only runs that start in P64 carry the key, so P66-only summaries stay byte-identical to the
             # regression fixtures (tests/fixtures/speed); readers use summary.get("p64")
             out["p64"] = p64
         return out
+
+
+class _DapTally:
+    """The DAP figures of a trace (issue 11): its dap_pass, t6rupt, jets and dap_bailout records."""
+
+    def __init__(self):
+        self.mct: list[int] = []
+        self.gts = self.t6 = self.firings = self.overruns = 0
+        self.on5 = self.on6 = 0
+        self.seen = False
+
+    def dap_pass(self, tick, name, data):
+        self.seen = True
+        self.mct.append(data[1])
+        if data[3]:
+            self.gts += 1
+
+    def t6rupt(self, tick, name, data):
+        self.t6 += 1
+
+    def jets(self, tick, name, data):
+        """A firing is one jet turned on: a bit of channel 5 or 6 that goes from 0 to 1."""
+        ch5, ch6 = data[0], data[1]
+        self.firings += bin(ch5 & ~self.on5 & 0o377).count("1") + bin(ch6 & ~self.on6 & 0o377).count("1")
+        self.on5, self.on6 = ch5, ch6
+
+    def bailout(self, tick, name, data):
+        self.overruns += 1
+
+    def summary(self) -> dict | None:
+        if not self.seen and not self.t6:
+            return None
+        m = self.mct
+        return {"passes": len(m), "mct_mean": _mean(m), "mct_min": min(m) if m else None,
+                "mct_max": max(m) if m else None, "t6rupts": self.t6, "rcs_firings": self.firings,
+                "gts_passes": self.gts, "overruns": self.overruns}
+
+
+def _dap_handler(method):
+    def handler(tally, tick, name, data):
+        method(tally.dap, tick, name, data)
+    return handler
+
+
+_Tally.HANDLERS.update({"dap_pass": _dap_handler(_DapTally.dap_pass), "t6rupt": _dap_handler(_DapTally.t6rupt),
+                        "jets": _dap_handler(_DapTally.jets), "dap_bailout": _dap_handler(_DapTally.bailout)})
 
 
 def summarize(records) -> dict:

@@ -115,6 +115,14 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, **overrides
     return cfg
 
 
+def _cdu_offset(c):
+    """The open-loop CDU offset of a validated [disturbance] cdu_offset table (None: none)."""
+    if c is None:
+        return None
+    from guidance.plant.disturbance import CduOffset
+    return CduOffset(c["amplitude_deg"], tuple(c["periods_s"]), c["update_ms"] / 1000.0)
+
+
 def _extra_jobs(m, n, prio):
     """UPRUPT-like burst: ``n`` NOVAC jobs at ``prio`` that each compute for 2,000 MCT (a load study)."""
     def handler(m):
@@ -154,13 +162,25 @@ class Run:
         opts = cfg["options"]
         self.m = m = Machine(tloss_model(cfg["tloss"]), self.trace, Costs(job_scale=opts["job_cost_scale"]))
         p64m = None
+        attitude = opts.get("attitude", "approximation")
         if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py), the program's data
+            if attitude != "approximation":
+                raise InputError("options.attitude = 'rigidbody' does not start in P64 yet ([p64])")
             lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"])
         else:
-            lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
+            params = {"ATT_MODEL": "rigidbody"} if attitude == "rigidbody" else None
+            lm = LM(dict(cfg["initial"]), params, random.Random(cfg["seed"]))
         self.lm = lm
         self.e = e = flight_state(pad, lm, p64=None if p64m is None else p64m.st)
-        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"])
+        dist = cfg.get("disturbance") or {}
+        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"],
+                                     attitude=attitude, dap_deadband_deg=opts.get("dap_deadband_deg"),
+                                     cdu_offset=_cdu_offset(dist.get("cdu_offset")))
+        if "torque" in dist:
+            tq = dist["torque"]
+            lm.set_disturbance(constant_nm=tuple(tq["constant_nm"]), amplitude_nm=tuple(tq["amplitude_nm"]),
+                               period_s=tuple(tq["period_s"]),
+                               phase_rad=tuple(math.radians(x) for x in tq["phase_deg"]))
         fp.p64 = p64m
         m.entries["EXTRAJOB"] = _extrajob
         k = machine_constants()["interrupts"]
