@@ -102,7 +102,7 @@ _K = [
          "its jask, interrupt front end plus jask, in MCT (stolen cycles and any interrupt that preempted the "
          "jask not included: they are not the pass's work); `front_mct` the inhibited front end's share; "
          "gts: the Q,R axes ran the trim-gimbal law this pass; path: the costed segments the code took, "
-         "joined by '+'"),
+         "joined by ','"),
     Kind("t6rupt", ("request_tick", "axis"), True,
          "a T6RUPT (DOT6RUPT -> T6JOB) ran: TIME6 requested it at `request_tick` (the service latency is "
          "this record's tick minus it); axis = the jet-list event it performed: 'P' (channel 6 := NEXTP), "

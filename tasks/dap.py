@@ -195,7 +195,7 @@ def _paxis(m, fp):
         d.write_jets(jets.channel5, jets.channel6, "PAXIS")
     d.write_gimbal(gimbal.drive, gimbal.channel12)
     fm = d.mct(front)
-    m.trace.emit(m.env.now, "dap_pass", "PAXIS", entry, fm + d.mct(segs), fm, res.gts, "+".join(front + segs))
+    m.trace.emit(m.env.now, "dap_pass", "PAXIS", entry, fm + d.mct(segs), fm, res.gts, ",".join(front + segs))
 
 
 def t6rupt_handler(m, fp):
