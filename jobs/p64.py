@@ -151,6 +151,8 @@ def _handover(m, job, fp) -> None:
     e.WM = tuple(float(x) for x in st.wm)
     e.WCHPHASE = e.WCHPHOLD = 2
     e.XOVINFLG = False
+    if fp.dap is not None:
+        fp.dap.state.xovinhib = False           # P66: XOVINHIB clear, the state logic goes through DETENTCK
     pm.handed_over = True
     pm.handover_t_s = ticks_to_seconds(m.env.now)
     m.trace.emit(m.env.now, "p64_handover", job.name, job.id, pm.passes)

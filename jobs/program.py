@@ -39,11 +39,13 @@ class FlightProgram:
     """State of the flight program outside erasable guidance cells: displays, radar, DAP, crew I/O."""
 
     def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False,
-                 attitude: str = "approximation", dap_deadband_deg: float | None = None, cdu_offset=None):
+                 attitude: str = "approximation", dap_deadband_deg: float | None = None, cdu_offset=None,
+                 dap_phase: str = "P66"):
         """``attitude``: "approximation" (the fixed-cost DAP stand-in flying the plant's approximate attitude)
         or "rigidbody" (the LM131R1 DAP, tasks/dap.py, flying an LM with ATT_MODEL = "rigidbody");
         ``dap_deadband_deg`` overrides the program's deadband; ``cdu_offset`` (guidance.plant.disturbance
-        .CduOffset) is added to the CDUs the DAP reads."""
+        .CduOffset) is added to the CDUs the DAP reads; ``dap_phase`` ("P66" or "P64") the program phase the
+        run starts in (its deadband and XOVINHIB)."""
         self.m = m
         self.name = name
         self.revision = revisions.get(name)
@@ -65,7 +67,7 @@ class FlightProgram:
         self.p64 = None                # jobs.p64.P64Machine when the run starts in P64 (high gate)
         self.dap = None                # tasks.dap.Dap: the LM131R1 DAP (attitude = "rigidbody")
         if attitude == "rigidbody":
-            self.dap = _lm131r1_dap(m, self, pad, e, lm, dap_deadband_deg, cdu_offset)
+            self.dap = _lm131r1_dap(m, self, lm, dap_phase, dap_deadband_deg, cdu_offset)
             self.vehicle.dap = self.dap
         elif attitude != "approximation":
             raise ValueError(f"attitude must be 'rigidbody' or 'approximation', not {attitude!r}")
@@ -86,7 +88,7 @@ class FlightProgram:
             self.vehicle.dap_idle(True)
 
 
-def _lm131r1_dap(m, fp, pad, e, lm, deadband_deg, cdu_offset):
+def _lm131r1_dap(m, fp, lm, phase, deadband_deg, cdu_offset):
     """The LM131R1 DAP at the start of the run, on the plant's CDUs, mass and thrust (tasks.dap.initial_state)."""
     from math import radians
 
@@ -95,6 +97,6 @@ def _lm131r1_dap(m, fp, pad, e, lm, deadband_deg, cdu_offset):
     if lm.att_model != "rigidbody":
         raise ValueError("the LM131R1 DAP flies the rigid-body plant: LM params ATT_MODEL = 'rigidbody'")
     cdu = [rad_to_cdu(a) for a in lm.cdus()]
-    state = dap.initial_state(cdu, lm.mass_kg, lm.thrust_N, "P66" if fp.p64 is None else "P64",
+    state = dap.initial_state(cdu, lm.mass_kg, lm.thrust_N, phase,
                               None if deadband_deg is None else radians(deadband_deg))
     return dap.Dap(m, fp, state, cdu_offset)

@@ -163,18 +163,17 @@ class Run:
         self.m = m = Machine(tloss_model(cfg["tloss"]), self.trace, Costs(job_scale=opts["job_cost_scale"]))
         p64m = None
         attitude = opts.get("attitude", "approximation")
+        params = {"ATT_MODEL": "rigidbody"} if attitude == "rigidbody" else None
         if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py), the program's data
-            if attitude != "approximation":
-                raise InputError("options.attitude = 'rigidbody' does not start in P64 yet ([p64])")
-            lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"])
+            lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"], params)
         else:
-            params = {"ATT_MODEL": "rigidbody"} if attitude == "rigidbody" else None
             lm = LM(dict(cfg["initial"]), params, random.Random(cfg["seed"]))
         self.lm = lm
         self.e = e = flight_state(pad, lm, p64=None if p64m is None else p64m.st)
         dist = cfg.get("disturbance") or {}
         self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"],
                                      attitude=attitude, dap_deadband_deg=opts.get("dap_deadband_deg"),
+                                     dap_phase="P66" if p64m is None else "P64",
                                      cdu_offset=_cdu_offset(dist.get("cdu_offset")))
         if "torque" in dist:
             tq = dist["torque"]
