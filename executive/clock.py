@@ -72,7 +72,7 @@ def mct_to_ticks(mct: int) -> int:
 
 
 def time6_fire_tick(now: int, counts: int) -> int:
-    """The tick of the T6RUPT request after TIME6 := ``counts`` (> 0) and enabled at tick ``now``: TIME6
+    """The tick of the T6RUPT request after TIME6 := ``counts`` (>= 0) and enabled at tick ``now``: TIME6
     counts down once per TIME6 pulse (the first pulse strictly after ``now``) to -0 in ``counts`` pulses,
     and the next pulse's ZOUT requests the interrupt."""
     first = (now - TIME6_PHASE) // TICKS_PER_TIME6 + 1        # index of the first pulse after now

@@ -323,14 +323,15 @@ class Processor:
         self._set_horizon()
 
     def arm_t6(self, counts: int) -> int:
-        """TIME6 := ``counts`` (> 0) and the counter enabled (channel 13 bit 15), now: a one-shot timer that
+        """TIME6 := ``counts`` (>= 0) and the counter enabled (channel 13 bit 15), now: a one-shot timer that
         requests T6RUPT at the exact tick ``executive.clock.time6_fire_tick`` gives (returned).  Arming
         again replaces the pending request; the counter stops when it fires (T6-RUPT_PROGRAMS p.1395).
+        TIME6 := +0 (T6JOB re-arming for a second event at the same instant) requests on the next pulse.
 
         The request is an ordinary heap event and not part of the interrupt horizon, so runs that never
         arm TIME6 take exactly the dispatcher path they took before it existed."""
-        if counts <= 0:
-            raise ValueError(f"TIME6 must be loaded with a positive count, not {counts}")
+        if counts < 0:
+            raise ValueError(f"TIME6 must be loaded with a count >= 0, not {counts}")
         t = time6_fire_tick(self.env._now, counts)
         g = self._t6_gen = self._t6_gen + 1
         self.t6_at = t

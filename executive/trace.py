@@ -96,13 +96,13 @@ _K = [
     Kind("crew", ("what",), True, "a crew input from the scenario's event script"),
     Kind("touchdown", ("vz_mps", "vh_mps", "tilt_deg"), True, "a footpad reached the surface"),
     Kind("dap_bailout", (), True, "T5RUPT found the DAP still running"),
-    Kind("dap_pass", ("entry_tick", "mct", "front_mct", "gts", "path"), True,
+    Kind("dap_pass", ("entry_tick", "mct", "front_mct", "gts", "path", "cdu"), True,
          "one LM131R1 DAP pass (tasks/dap.py) ended with its jask: T5RUPT taken at `entry_tick`; `mct` = the "
          "processor time the pass was charged from the T5RUPT entry (hardware entry included) to the end of "
          "its jask, interrupt front end plus jask, in MCT (stolen cycles and any interrupt that preempted the "
          "jask not included: they are not the pass's work); `front_mct` the inhibited front end's share; "
          "gts: the Q,R axes ran the trim-gimbal law this pass; path: the costed segments the code took, "
-         "joined by ','"),
+         "joined by ','; cdu: (CDUX, CDUY, CDUZ) in counts (0..32767, 2^14 = 180 deg) as PAXIS sampled them"),
     Kind("t6rupt", ("request_tick", "axis"), True,
          "a T6RUPT (DOT6RUPT -> T6JOB) ran: TIME6 requested it at `request_tick` (the service latency is "
          "this record's tick minus it); axis = the jet-list event it performed: 'P' (channel 6 := NEXTP), "

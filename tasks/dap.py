@@ -167,7 +167,8 @@ def _paxis(m, fp):
     """One T5RUPT of the LM131R1 DAP (PAXIS or DAPIDLER)."""
     d = fp.dap
     entry = m.env.now
-    inputs = gdap.PassInputs(cdu=d.cdu_counts(), mode=d.mode(), loscalar=(entry // LOSCALAR_TICKS) & 0o37777,
+    cdu = d.cdu_counts()
+    inputs = gdap.PassInputs(cdu=cdu, mode=d.mode(), loscalar=(entry // LOSCALAR_TICKS) & 0o37777,
                              time6=d.time6())
     res = gdap.dap_pass(d.state, inputs)
     front = res.front
@@ -195,7 +196,8 @@ def _paxis(m, fp):
         d.write_jets(jets.channel5, jets.channel6, "PAXIS")
     d.write_gimbal(gimbal.drive, gimbal.channel12)
     fm = d.mct(front)
-    m.trace.emit(m.env.now, "dap_pass", "PAXIS", entry, fm + d.mct(segs), fm, res.gts, ",".join(front + segs))
+    m.trace.emit(m.env.now, "dap_pass", "PAXIS", entry, fm + d.mct(segs), fm, res.gts, ",".join(front + segs),
+                 cdu)
 
 
 def t6rupt_handler(m, fp):

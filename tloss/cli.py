@@ -440,6 +440,7 @@ def build_parser() -> Parser:
     _add_sweep(sub)
     _add_timeline(sub)
     _add_listings(sub)
+    _add_study(sub)
     add_check_parser(sub)
     return p
 
@@ -525,6 +526,47 @@ def _add_listings(sub) -> None:
                         description="List the program revisions, one a line.",
                         epilog="example:\n  tloss programs", formatter_class=Formatter)
     pr.set_defaults(func=cmd_programs)
+
+
+def _add_study(sub) -> None:
+    st = sub.add_parser("study", help="run a named study (memo143)", formatter_class=Formatter,
+                        description="Run a named study on the machine and print its result.\n"
+                                    "memo143: Luminary Memo 143's automatic-P66 oscillation with the thrust held\n"
+                                    "at hover, at the soft throttle stop and at maximum thrust (the rigid-body\n"
+                                    "plant and the LM131R1 DAP; tloss/memo143.py).",
+                        epilog="examples:\n  tloss study memo143\n  tloss study memo143 --json\n"
+                               "  tloss study memo143 --plot memo143.png")
+    st.add_argument("name", choices=("memo143",), help="the study")
+    st.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
+    st.add_argument("--plot", metavar="FILE",
+                    help="also plot the attitude (CDUY) against time to FILE (.png, .svg, .pdf; no suffix: both)")
+    st.set_defaults(func=cmd_study)
+
+
+def cmd_study(args) -> int:
+    from . import memo143
+    from .plot import targets
+
+    if args.plot:
+        targets(args.plot)                        # a bad name is bad input before the runs
+    results = [memo143.run_case(c) for c in memo143.CASES]
+    keys = ("case", "thrust_n", "k", "period_s", "growth_pct_per_cycle")
+    out = {"cases": [{k: r[k] for k in keys} for r in results]}
+    if args.plot:
+        memo143.plot(results, args.plot)
+    if args.json:
+        _out(_dump(out) + "\n")
+        return 0
+
+    def r1(x, unit=""):
+        return "none" if x is None else f"{x:.1f}{unit}"
+
+    lines = ["Memo 143 on the machine (automatic P66, thrust held, 0.3 m/s downrange error):"]
+    for c in out["cases"]:
+        lines.append(f"  {c['case']:<10} thrust {c['thrust_n'] / 1000:.1f} kN, k {c['k']:.2f}: period "
+                     f"{r1(c['period_s'], ' s')}, growth {r1(c['growth_pct_per_cycle'], ' %')} per cycle")
+    _out("\n".join(lines) + "\n")
+    return 0
 
 
 def main(argv=None) -> int:

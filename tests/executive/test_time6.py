@@ -25,7 +25,7 @@ def test_fire_tick_hand_worked():
 
 
 @settings(max_examples=200, deadline=None)
-@given(now=st.integers(0, 10**9), counts=st.integers(1, 16383))
+@given(now=st.integers(0, 10**9), counts=st.integers(0, 16383))
 def test_fire_tick_property(now, counts):
     t = time6_fire_tick(now, counts)
     assert (t - TIME6_PHASE) % TICKS_PER_TIME6 == 0                 # on a TIME6 pulse
@@ -100,7 +100,10 @@ def test_no_t6_no_change():
     assert fired == [] and m.t6_at is None and not recs(tr, "rupt")
 
 
-def test_arm_needs_positive_count():
+def test_arm_needs_a_count_of_zero_or_more():
+    """TIME6 := +0 (two jet events at one instant, T6JOB re-arms with T6NEXT = 0): the next pulse's DINC
+    finds +0 and its ZOUT requests at once -- the spec's 'two T6RUPTs ~0.6 ms apart'."""
+    assert time6_fire_tick(1000, 0) == 1600
     m, tr, fired = _t6_machine()
     with pytest.raises(ValueError):
-        m.arm_t6(0)
+        m.arm_t6(-1)
