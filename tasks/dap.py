@@ -177,7 +177,7 @@ def _paxis(m, fp):
     for name, prio in res.novac:                  # DAPIDLER: NOVAC 1/ACCSET (interrupt level, INHINT kept)
         yield from m.novac(prio, name)
     jets, gimbal = res.jets, res.gimbal
-    if "ACDT+C12" in front:
+    if "ACDT_C12" in front:
         d.write_gimbal(gimbal.drive, gimbal.channel12)
     segs = res.segments
     if not segs:                                  # DAPIDLER, STARTDAP, SHUTDOWN: no jask

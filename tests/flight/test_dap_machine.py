@@ -36,19 +36,14 @@ def test_pass_cost_is_the_sum_of_its_costed_segments():
     s, recs, _ = _run("hover-disturbed", 10.0)
     passes = _of(recs, "dap_pass")
     assert len(passes) == 100
-    for tick, _, _, (entry, mct, front, gts, path) in passes:
+    for tick, _, _, (entry, mct, front, gts, path, cdu) in passes:
         segs = path.split(",")
         assert all(("dap", x) in COSTS.mct for x in segs)
         assert mct == sum(COSTS("dap", x) for x in segs)
         assert 0 < front < mct and tick > entry
-    # the ledger's windows are the 2-s READACCS periods; a pass (70 ms after a window start) never straddles
-    by_window = {}
-    for tick, kind, name, (level, ticks, w0, w1) in _of(recs, "cpu"):
-        if name in ("RUPT:T5", "JASK:T5"):
-            by_window[w0] = by_window.get(w0, 0) + ticks
-    for w0, ticks in by_window.items():
-        expect = sum(p[3][1] for p in passes if w0 <= p[3][0] < w0 + 2_048_000) * 12
-        assert ticks == expect
+    # over the whole run (a pass's jask can be preempted across a window's end by READACCS at T3 level)
+    ledger = sum(r[3][1] for r in _of(recs, "cpu") if r[2] in ("RUPT:T5", "JASK:T5"))
+    assert ledger == sum(p[3][1] for p in passes) * 12
 
 
 def test_t6rupt_turns_the_jets_off_at_time6():
@@ -88,15 +83,18 @@ def test_cdu_offset_counter_cycles_are_stolen_time():
 
 
 def test_overrun_is_bailout_32000_and_the_dap_restarts_through_dapidler():
-    """At 85 % TLOSS a ~1,600-MCT pass needs ~128 ms of wall time: the next T5RUPT finds the jask running
-    (PAXIS CCS DAPZRUPT -> BAILOUT OCT 32000, P-AXIS_RCS_AUTOPILOT p.1413)."""
-    s, recs, _ = _run("hover-lr-bypassed", 3.0, tloss=85)
+    """At 70 % TLOSS a ~1,900-MCT pass with T4RUPT and DOWNRUPT beside it can outlast 100 ms: the next
+    T5RUPT finds the jask running (PAXIS CCS DAPZRUPT -> BAILOUT OCT 32000, P-AXIS_RCS_AUTOPILOT p.1413);
+    after the restart the DAP idles until 1/ACCSET (PRIO 27) has run, then passes resume."""
+    s, recs, _ = _run("hover-lr-bypassed", 6.0, tloss=70)
     codes = [a["code"] for a in s["alarms"]]
     assert "32000" in codes and s["restarts"] >= 1
     assert s["dap"]["overruns"] >= 1
     first = next(r[0] for r in recs if r[1] == "alarm" and r[2] == "32000")
     bail = next(r[0] for r in recs if r[1] == "dap_bailout")
     assert bail == first
+    assert any(r[1] == "dap_pass" and r[0] > first for r in recs)          # the DAP came back
+    assert any(r[1] == "job_new" and r[2] == "1/ACCSET" and r[0] > first for r in recs)
 
 
 def test_one_over_accs_runs_in_servicer():
@@ -112,7 +110,6 @@ def test_one_over_accs_runs_in_servicer():
     new, old = serv(recs), serv(tr.records)
     assert set(new) == set(old) and len(new) >= 4
     c = functools.partial(COSTS, "dap")
-    paths = {c("1/ACCS") + c("1/ACCONT") + c(x) for x in ("TIMEGMBL", "1/ACCS_DOWNGTS")} | \
-        {c("1/ACCS") + c("1/ACCONT")}
+    paths = {c("ONE_OVER_ACCS") + c(x) for x in ("TIMEGMBL", "ONE_OVER_ACCS_DOWNGTS", "ONE_OVER_ACCS_INGTS")}
     for w0 in new:
         assert (new[w0] - old[w0]) // 12 in paths and (new[w0] - old[w0]) % 12 == 0
