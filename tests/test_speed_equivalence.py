@@ -8,6 +8,11 @@ History of regenerations (each with the reason, and what was shown to stay the s
 - issue 12 (the CPU budget per guidance cycle): the runner closes a ledger window at every nominal
   READACCS time (2 s); again only ``cpu`` records changed: ``schedule_sha256`` and both summaries are
   the same as before for every case.
+- issue 11 (the LM131R1 DAP in the loop): the default attitude model became the rigid body flown by the
+  LM131R1 DAP (tasks/dap.py: pass costs by path, T6RUPT, 1/ACCS in SERVICER; new dap_pass, t6rupt, jets,
+  gimbal records and the summary's ``dap`` block).  Shown first: every case run with
+  options.attitude = "approximation" (the former plant and fixed-cost DAP) gives summaries, record counts,
+  ``trace_sha256`` and ``schedule_sha256`` byte-identical to the previous fixtures.
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).

@@ -41,7 +41,7 @@ from tasks.phases import phase_5_4
 from .models import tloss_model, tloss_percent_label
 from .errors import InputError
 from .metrics import summarize
-from .scenario import builtin_names, resolve, validate
+from .scenario import DEFAULT_ATTITUDE, builtin_names, resolve, validate
 
 __all__ = ["build_config", "run", "Run", "scenarios", "programs"]
 
@@ -162,7 +162,7 @@ class Run:
         opts = cfg["options"]
         self.m = m = Machine(tloss_model(cfg["tloss"]), self.trace, Costs(job_scale=opts["job_cost_scale"]))
         p64m = None
-        attitude = opts.get("attitude", "approximation")
+        attitude = opts.get("attitude", DEFAULT_ATTITUDE)
         params = {"ATT_MODEL": "rigidbody"} if attitude == "rigidbody" else None
         if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py), the program's data
             lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"], params)

@@ -22,7 +22,8 @@ Format (every table optional except [scenario]):
     lrbypass = false              # LRBYPASS: no radar reads, radar jobs or R12 processing
     flundisp = false              # FLUNDISP: P66 passes end without a display
     job_cost_scale = 1.0          # multiplies every [jobs] cost (sensitivity)
-    attitude = "approximation"    # "rigidbody": rigid-body LM flown by the LM131R1 DAP (tasks/dap.py)
+    attitude = "rigidbody"        # the rigid-body LM flown by the LM131R1 DAP (tasks/dap.py), default;
+                                  # "approximation": the former attitude tracker and fixed-cost DAP stand-in
     dap_deadband_deg = 1.0        # DB for the DAP (rigidbody only); default: the program's own (0.3 in P64/P66)
 
     [disturbance]                 # validation disturbances of the attitude loop (rigidbody only)
@@ -83,7 +84,7 @@ ATTITUDE_MODELS = ("rigidbody", "approximation")
 """[options] attitude: the plant's attitude model and the DAP that flies it (guidance/plant/lm.py ATT_MODEL):
 'rigidbody' = the rigid body under the LM131R1 DAP (tasks/dap.py, guidance/dap/); 'approximation' = the
 former per-axis tracker with the fixed-cost DAP stand-in."""
-DEFAULT_ATTITUDE = "approximation"
+DEFAULT_ATTITUDE = "rigidbody"
 _DIST = {"cdu_offset", "torque"}
 _CDU_OFFSET = {"amplitude_deg", "periods_s", "update_ms"}
 _TORQUE = {"constant_nm", "amplitude_nm", "period_s", "phase_deg"}

@@ -102,7 +102,9 @@ def test_one_over_accs_runs_in_servicer():
     approximation's (same guidance, no 1/ACCS) by exactly one costed 1/ACCS path."""
     s, recs, _ = _run("hover-lr-bypassed", 10.0)
     tr = Trace()
-    runner.run(runner.build_config("hover-lr-bypassed", duration_s=10.0), tr)
+    cfg = runner.build_config("hover-lr-bypassed", duration_s=10.0)
+    cfg["options"]["attitude"] = "approximation"
+    runner.run(cfg, tr)
 
     def serv(rs):
         return {r[3][2]: r[3][1] for r in rs if r[1] == "cpu" and r[2] == "SERVICER"}

@@ -9,9 +9,12 @@ import pytest
 from flight_runs import codes, summary
 from tloss import runner
 
-# Measured (cost table executive/data/costs.toml, job_cost_scale 1): the CPU idle fraction at TLOSS 0.
-IDLE_APOLLO13_P66 = 0.1773      # 30 s of auto P66 from 40 m with the landing radar in use
-IDLE_HOVER = 0.263              # 150 s hover, LR bypassed
+# Measured (cost table executive/data/costs.toml, job_cost_scale 1): the CPU idle fraction at TLOSS 0, with
+# the default LM131R1 DAP on the rigid body (issue 11: passes of 1,544-2,384 MCT, GTS/RCS alternating in
+# auto, and 1/ACCS every 2 s in SERVICER); the fixed-cost stand-in (options.attitude = "approximation")
+# gave 0.1773 and 0.263.
+IDLE_APOLLO13_P66 = 0.1404      # 30 s of auto P66 from 40 m with the landing radar in use
+IDLE_HOVER = 0.249              # 150 s hover, LR bypassed
 
 
 def test_default_scenario_at_tloss_0():
@@ -20,7 +23,9 @@ def test_default_scenario_at_tloss_0():
     p = s["p66"]
     assert p["omissions"] == 0 and s["alarms"] == [] and s["restarts"] == 0
     assert p["servicer_passes"] == 14 and p["throttlings"] == 27     # two throttlings per 2-s cycle
-    assert p["lateness_s"]["max"] < 1.5 - 0.4                        # margin to 2LATE466
+    # margin to 2LATE466: measured 1.10 s with the LM131R1 DAP (1/ACCS in SERVICER, the heavier GTS passes),
+    # 1.01 s with the stand-in
+    assert p["lateness_s"]["max"] < 1.5 - 0.3
     td = s["touchdown"]
     assert td is not None and abs(td["vz_mps"]) < 2.0 and td["vh_mps"] < 0.5
     assert td["t_s"] == pytest.approx(27.7, abs=0.5)

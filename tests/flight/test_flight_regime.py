@@ -1,11 +1,15 @@
 """Issue 4: the TLOSS regimes of LM131R1 (first silent omission, first 01466, lock-out) and the touchdown
 outcome in each; the ramp 0 -> 60 % (tloss-ramp) and constant-TLOSS runs of hover-lr-bypassed.
 
-Measured values (cost table executive/data/costs.toml, seed 1), hover-lr-bypassed at constant TLOSS in 2 %
-steps: no omission up to 24 %; first silent omission 26 %; first 01466 34 %; every pass omitted at 52 %
-(and 56-58 %; from 40 % on 31201/32000 restarts appear; at 60 % every 2-s cycle restarts on 32000 before
-any test).  Ramp: first omission at 28.6 %, first 01466 at 35.9 % (the ramp lags the constant levels
-because a level must last several cycles before SERVICER falls behind).
+Measured values (cost table executive/data/costs.toml, seed 1) with the default LM131R1 DAP on the rigid
+body (issue 11), hover-lr-bypassed at constant TLOSS in 2 % steps: no omission up to 24 %; first silent
+omission 26 %; first 01466 32 %; from 38 % on 31201 restarts (no VAC areas), from 54 % DAP overruns
+(BAILOUT 32000); at 58 % and 60 % every pass is lost to 32000 restarts before any lateness test; no level is
+a clean lock-out (52 % and 54 % crash: hard landings).  Ramp: first omission at 27.0 %, first 01466 at
+33.4 % (the ramp lags the constant levels because a level must last several cycles before SERVICER falls
+behind); from 52 % on at most one pass gets through.
+With the fixed-cost DAP stand-in (options.attitude = "approximation") the same runs gave 26 / 34 % and a
+lock-out (every pass omitted) at 52 %, restarts from 40 %, ramp 28.6 / 35.9 %.
 """
 from __future__ import annotations
 
@@ -14,16 +18,13 @@ import pytest
 from flight_runs import codes, summary, traced
 
 TPS = 1_024_000
-FIRST_OMISSION, FIRST_1466, LOCKOUT = 26, 34, 52      # % TLOSS, constant levels, hover-lr-bypassed
+FIRST_OMISSION, FIRST_1466 = 26, 32      # % TLOSS, constant levels, hover-lr-bypassed
+OVERRUN_LOOP = 58                         # every 2-s cycle restarts on 32000 before any test
+LOCKOUT = 52                              # the ramp: from here on at most one pass gets through
 
 
 def _hover(p, program="LM131R1", seed=None):
     return summary("hover-lr-bypassed", program=program, tloss=float(p), seed=seed)
-
-
-def _locked_out(s):
-    q = s["p66"]
-    return q["servicer_passes"] > 0 and q["omissions"] == q["servicer_passes"] and q["throttlings"] == 0
 
 
 def test_thresholds_bracketed_at_constant_tloss():
@@ -33,9 +34,10 @@ def test_thresholds_bracketed_at_constant_tloss():
     below, at = _hover(FIRST_1466 - 2), _hover(FIRST_1466)
     assert below["p66"]["omissions"] > 0 and "01466" not in codes(below)
     assert "01466" in codes(at)
-    below, at = _hover(LOCKOUT - 2), _hover(LOCKOUT)
-    assert not _locked_out(below) and _locked_out(at)
-    assert FIRST_OMISSION <= FIRST_1466 < LOCKOUT
+    below, at = _hover(OVERRUN_LOOP - 2), _hover(OVERRUN_LOOP)
+    assert below["p66"]["servicer_passes"] > 0
+    assert at["p66"]["servicer_passes"] == 0 and at["restarts"] >= 10 and set(codes(at)) == {"32000"}
+    assert FIRST_OMISSION <= FIRST_1466 < OVERRUN_LOOP
 
 
 @pytest.mark.slow
@@ -44,16 +46,16 @@ def test_regime_table_lm131r1():
     runs = {p: _hover(p) for p in levels}
     first_om = min(p for p in levels if runs[p]["p66"]["omissions"] > 0)
     first_1466 = min(p for p in levels if "01466" in codes(runs[p]))
-    lock = min(p for p in levels if _locked_out(runs[p]))
-    assert (first_om, first_1466, lock) == (FIRST_OMISSION, FIRST_1466, LOCKOUT)
-    assert first_om <= first_1466 < lock
+    loop = min(p for p in levels if runs[p]["p66"]["servicer_passes"] == 0)
+    assert (first_om, first_1466, loop) == (FIRST_OMISSION, FIRST_1466, OVERRUN_LOOP)
+    assert first_om <= first_1466 < loop
     for p in levels:
         s = runs[p]
         if p < first_om:       # regime 1: every pass on time, the hover holds
             assert s["p66"]["omissions"] == 0 and s["alarms"] == [] and s["touchdown"] is None
         elif p < first_1466:   # regime 2: silent omissions, no alarm, no restart
             assert s["alarms"] == [] and s["restarts"] == 0
-        if p < 40:
+        if p < 38:
             assert s["restarts"] == 0
 
 
@@ -63,8 +65,8 @@ def test_ramp_thresholds_and_order():
     q = s["p66"]
     om_pct = pct(q["first_omission_s"] * TPS)
     al_pct = pct(q["first_01466_s"] * TPS)
-    assert om_pct == pytest.approx(28.6, abs=1.5)
-    assert al_pct == pytest.approx(35.9, abs=1.5)
+    assert om_pct == pytest.approx(27.0, abs=1.5)
+    assert al_pct == pytest.approx(33.4, abs=1.5)
     tests = [(pct(t), d[2]) for t, k, n, d in rec if k == "p66_test"]
     thr = [pct(t) for t, k, n, d in rec if k == "throttle"]
     # lock-out: from 52 % on at most one pass gets through, and from 57 % no throttling at all
@@ -76,20 +78,22 @@ def test_ramp_thresholds_and_order():
 
 
 # touchdown outcome per regime on a descending scenario (apollo13-p66, 40 m at -1.3 m/s):
-# (TLOSS, omissions, 01466 raised, restarts); every one of these lands softly.
-TOUCHDOWN = [(0, 0, False, 0), (10, 0, False, 0), (20, 4, False, 0), (25, 7, True, 0),
-             (30, 3, True, 1), (35, 3, True, 1), (40, 7, True, 0)]
+# (TLOSS, omissions, 01466 raised, restarts, touchdown time s); every one of these lands softly.
+# Measured with the default LM131R1 DAP (issue 11); the stand-in gave (0 0 - 0) (10 0 - 0) (20 4 - 0)
+# (25 7 01466 0) (30 3 01466 1) (35 3 01466 1) (40 7 01466 0), every touchdown at 27.6 +- 1 s.
+TOUCHDOWN = [(0, 0, False, 0, 27.8), (10, 1, False, 0, 27.8), (20, 7, True, 0, 28.0), (25, 4, True, 0, 28.3),
+             (30, 3, True, 1, 26.9), (35, 7, True, 0, 27.9), (40, 11, True, 1, 31.5)]
 
 
-@pytest.mark.parametrize("p,omissions,alarm,restarts", TOUCHDOWN)
-def test_touchdown_in_each_regime(p, omissions, alarm, restarts):
+@pytest.mark.parametrize("p,omissions,alarm,restarts,t_td", TOUCHDOWN)
+def test_touchdown_in_each_regime(p, omissions, alarm, restarts, t_td):
     s = summary("apollo13-p66", tloss=float(p))
     assert s["p66"]["omissions"] == omissions
     assert ("01466" in codes(s)) == alarm
     assert s["restarts"] == restarts
     td = s["touchdown"]
-    assert td is not None and abs(td["vz_mps"]) < 2.0 and td["vh_mps"] < 1.0
-    assert td["t_s"] == pytest.approx(27.6, abs=1.0)
+    assert td is not None and abs(td["vz_mps"]) < 2.0 and td["vh_mps"] < 1.1
+    assert td["t_s"] == pytest.approx(t_td, abs=0.1)
     assert s["rodcomp_max_concurrency"] <= 1
 
 
@@ -97,10 +101,12 @@ def test_hover_touchdown_outcomes():
     # hover: silent-omission regime keeps the LM up to 26 %, from 28 % the omissions bleed altitude and it
     # settles softly; deep in the restart regime (restarts every few cycles) the outcome is chaotic: hard
     # landings (46 %) or a vehicle still airborne at the end, never a controlled descent.
+    # (default LM131R1 DAP: soft at 28-36 %, still airborne at 38-50 % in the 31201 restart regime, hard at
+    # 52 and 54 %; the stand-in was soft at 28-38 % and hard at 46 %)
     assert _hover(26)["touchdown"] is None
-    for p in (28, 30, 34, 38):
+    for p in (28, 30, 34, 36):
         td = _hover(p)["touchdown"]
         assert td is not None and abs(td["vz_mps"]) < 1.0
-    assert abs(_hover(46)["touchdown"]["vz_mps"]) > 2.0
+    assert abs(_hover(52)["touchdown"]["vz_mps"]) > 2.0
     deep = _hover(54)
-    assert deep["restarts"] >= 10 and {"31201", "32000"} <= set(codes(deep))
+    assert deep["restarts"] >= 5 and {"31201", "32000"} <= set(codes(deep))

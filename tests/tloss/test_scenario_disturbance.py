@@ -20,7 +20,7 @@ def _cfg(**tables):
 
 def test_hover_disturbed_builtin():
     c = runner.build_config("hover-disturbed")
-    assert c["options"]["attitude"] == "rigidbody" and c["options"]["dap_deadband_deg"] == 1.0
+    assert "attitude" not in c["options"] and c["options"]["dap_deadband_deg"] == 1.0      # rigidbody: the default
     assert c["disturbance"]["cdu_offset"] == {"amplitude_deg": 1.5, "periods_s": [7.0, 11.0, 13.0],
                                               "update_ms": 10.0}
     m = tloss_model(c["tloss"])
@@ -31,16 +31,18 @@ def test_hover_disturbed_builtin():
 
 
 def test_default_config_unchanged():
+    """The default attitude (rigidbody) leaves no key in the config; only the approximation is named."""
     c = runner.build_config("hover-lr-bypassed")
     assert "attitude" not in c["options"] and "disturbance" not in c
     assert isinstance(tloss_model(c["tloss"]), Constant)
+    assert _cfg(options={"attitude": "approximation"})["options"]["attitude"] == "approximation"
 
 
 @pytest.mark.parametrize("tables, words", [
     ({"options": {"attitude": "magic"}}, "options.attitude"),
-    ({"options": {"dap_deadband_deg": 1.0}}, "needs options.attitude"),
-    ({"options": {"attitude": "rigidbody", "dap_deadband_deg": 0.0}}, "out of range"),
-    ({"disturbance": {"torque": {}}}, "needs options.attitude"),
+    ({"options": {"attitude": "approximation", "dap_deadband_deg": 1.0}}, "needs options.attitude"),
+    ({"options": {"dap_deadband_deg": 0.0}}, "out of range"),
+    ({"options": {"attitude": "approximation"}, "disturbance": {"torque": {}}}, "needs options.attitude"),
     ({"options": {"attitude": "rigidbody"}, "disturbance": {}}, "needs cdu_offset and/or torque"),
     ({"options": {"attitude": "rigidbody"}, "disturbance": {"cdu_offset": {}}}, "needs amplitude_deg"),
     ({"options": {"attitude": "rigidbody"}, "disturbance": {"cdu_offset": {"amplitude_deg": 1, "periods_s": [7, 11]}}},
