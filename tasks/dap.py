@@ -28,6 +28,7 @@ Two DAPs exist, chosen by the scenario (tloss/scenario.py [options] attitude):
 from __future__ import annotations
 
 from executive import ops
+from executive.clock import TICKS_PER_TIME6, ms_to_ticks
 from executive.ops import W
 from guidance import dap as gdap
 from guidance.dap.state import POSMAX, cdu_to_rad, rad_to_cdu
@@ -73,6 +74,7 @@ class Dap:
         self.ch5 = self.ch6 = 0             # what the plant was last given
         self.drive = (0, 0)
         self.t6_request = None              # tick at which the pending T6RUPT is requested
+        self._offset_cell = ms_to_ticks(cdu_offset.update_s * 1000.0) if cdu_offset is not None else 0
 
     # ------------------------------------------------------------------ costs
     def ticks(self, segments) -> int:
@@ -95,18 +97,13 @@ class Dap:
             c = [(c[0] + o[0]) % 32768, (c[1] + o[1]) % 32768, (c[2] + o[2]) % 32768]
         return tuple(c)
 
-    @property
-    def _offset_cell(self) -> int:
-        from executive.clock import ms_to_ticks
-        return ms_to_ticks(self.cdu_offset.update_s * 1000.0)
-
     def time6(self):
-        """TIME6 as it reads now: the counts still to go before it reaches -0 (None: TIME6 stopped)."""
+        """TIME6 as it reads now: the counts still to go before it reaches -0; 0 (-0) while a T6RUPT is
+        requested and not yet served; None when TIME6 is stopped."""
         m = self.m
         t = m.t6_at
         if t is None:
-            return None
-        from executive.clock import TICKS_PER_TIME6
+            return 0 if "T6" in m.pending or (m.rupt is not None and m.rupt.vector == "T6") else None
         remaining = (t - m.env.now + TICKS_PER_TIME6 - 1) // TICKS_PER_TIME6   # pulses in (now, t]
         return max(remaining - 1, 0)
 
