@@ -115,3 +115,13 @@ def test_one_over_accs_runs_in_servicer():
     paths = {c("ONE_OVER_ACCS") + c(x) for x in ("TIMEGMBL", "ONE_OVER_ACCS_DOWNGTS", "ONE_OVER_ACCS_INGTS")}
     for w0 in new:
         assert (new[w0] - old[w0]) // 12 in paths and (new[w0] - old[w0]) % 12 == 0
+
+
+def test_detail_trace_of_the_disturbed_hover_keeps_the_invariants():
+    """The scheduling invariants (executive/invariants.py) hold with T6RUPTs, the DAP's jask and the CDU
+    counter train in the stolen-time model (rebuilt by the checker from the trace header)."""
+    from tloss.recording import run_checked
+
+    summary, violations = run_checked(runner.build_config("hover-disturbed", duration_s=10.0))
+    assert summary["dap"]["t6rupts"] > 0
+    assert violations == [], "\n".join(map(str, violations[:5]))
