@@ -32,7 +32,8 @@ from .t6 import P_INDEX, U_INDEX, V_INDEX, pending_events, t6job
 from .tjetlaw import tjetlaw
 
 __all__ = ["PassInputs", "PassResult", "JetProgram", "GimbalCommand", "T6Result", "dap_pass", "t6rupt",
-           "startdap", "fresh_start", "restart", "load_findcduw", "stoprate", "zatteror", "set_deadband",
+           "startdap", "fresh_start", "restart", "load_findcduw", "desired_angles", "stoprate", "zatteror",
+           "set_deadband",
            "pflitedb", "allcoast", "p42ign", "one_over_accs", "DEADBANDS", "MS100_COUNTS"]
 
 MS100_COUNTS = 10
@@ -60,8 +61,10 @@ class PassInputs:
       keeps its current increments (they persist until the next FINDCDUW or STOPRATE).
     mode: channel 31 bits 13-14, "AUTO", "ATT_HOLD" or "OFF".
     pgncs_control: channel 30 bit 10 (PGNCS has control).  imu_usable: IMODES33 bit 6 clear.
-    loscalar: LOSCALAR, whose bit 1 picks the one jet of a U/V minimum impulse.
-    time6: TIME6 as it reads at this pass (counts to the pending T6RUPT); None when none is pending.
+    loscalar: LOSCALAR (channel 4, the scaler counting at 3,200 Hz) as read by DOSKIP: its bit 1 picks the
+      one jet of a U/V minimum impulse (0: the -X member, 1: the +X member).
+    time6: the TIME6 register as it reads at this pass (the pending T6RUPT is time6 + 1 counts away);
+      None when none is pending (or to keep the value the last pass left).
     jask_in_progress: the previous pass's jask has not reached ENDJASK (DAPZRUPT > 0): BAILOUT 32000.
     """
     cdu: tuple
@@ -81,17 +84,22 @@ class JetProgram:
     """The RCS jets after a pass.
 
     channel5, channel6: the words the pass left written (the plant's jets from now on).
-    time6: TIME6 counts (0.625 ms) from the JTLST TURNON to the first T6RUPT, None if no T6RUPT is pending.
-    events: ((counts from TURNON, channel5, channel6), ...): what each pending T6RUPT will write, in order
-      (run t6rupt at each for the real words and costs).
-    turnon_segment: index in PassResult.segments of the segment whose JTLST (re)loaded TIME6, or None
-      (TIME6 left as it was).
+    time6: the value in TIME6 (counts of 0.625 ms) after the pass, None if no T6RUPT is pending (POSMAX).
+      The hardware decrements it at 1600 Hz: n DINCs take n to -0, the next one raises T6RUPT, so the
+      T6RUPT comes n + 1 counts after TIME6 = n is loaded (T6-RUPT_PROGRAMS p.1395 conventions).
+    events: ((counts from the TURNON, channel5, channel6), ...): what each pending T6RUPT will write, in
+      order (run t6rupt at each for the real words, the re-armed TIME6 and the costs).
+    turnon_segment: index in PassResult.segments of the segment whose JTLST (re)loaded TIME6 and enabled
+      it, or None (TIME6 left as it was).
+    writes: ((segment index, channel5, channel6), ...): each channel 5/6 write of the pass, in order, with
+      the index in PassResult.segments of the segment that made it (the jets change at that point).
     """
     channel5: int
     channel6: int
     time6: int | None
     events: tuple
     turnon_segment: int | None
+    writes: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -151,6 +159,11 @@ def load_findcduw(state: DapState, command) -> None:
     state.delcdu = [-int(round(d / _CDU_LSB)) for d in command.delcdu]
     state.omegad = [float(w) for w in command.omegad]
     state.lag = [float(x) for x in command.lag]
+
+
+def desired_angles(state: DapState) -> tuple:
+    """CDUXD, CDUYD, CDUZD as angles (rad, -pi..pi): the DAP's desired gimbal angles now."""
+    return tuple(cdu_to_rad(cdu_difference(c, 0)) for c in state.cdud)
 
 
 def stoprate(state: DapState) -> None:
@@ -216,7 +229,7 @@ def restart(state: DapState) -> DapState:
 # ----------------------------------------------------------------------------------------------------------
 # the pass
 
-def _jet_program(state: DapState, turnon_segment: int | None) -> JetProgram:
+def _jet_program(state: DapState, turnon_segment: int | None, writes=()) -> JetProgram:
     events = []
     shadow = DapState(channel5=state.channel5, channel6=state.channel6, nextp=state.nextp, nextu=state.nextu,
                       nextv=state.nextv)
@@ -224,7 +237,7 @@ def _jet_program(state: DapState, turnon_segment: int | None) -> JetProgram:
         write_axis(shadow, index)
         events.append((counts, shadow.channel5, shadow.channel6))
     time6 = None if state.t6.time6 == POSMAX else state.t6.time6
-    return JetProgram(state.channel5, state.channel6, time6, tuple(events), turnon_segment)
+    return JetProgram(state.channel5, state.channel6, time6, tuple(events), turnon_segment, tuple(writes))
 
 
 def _gimbal(state: DapState) -> GimbalCommand:
@@ -232,20 +245,23 @@ def _gimbal(state: DapState) -> GimbalCommand:
     return GimbalCommand(drive_of_channel12(state.channel12), timer, state.channel12 & GIMBAL_BITS)
 
 
-def _result(state, kind, front, segments, gts, rephase, turnon=None, novac=(), alarms=(), bailout=None):
-    return PassResult(kind, tuple(front), tuple(segments), _jet_program(state, turnon), _gimbal(state), gts,
-                      rephase, tuple(novac), tuple(alarms), bailout)
+def _result(state, kind, front, segments, gts, rephase, turnon=None, novac=(), alarms=(), bailout=None,
+            writes=()):
+    return PassResult(kind, tuple(front), tuple(segments), _jet_program(state, turnon, writes), _gimbal(state),
+                      gts, rephase, tuple(novac), tuple(alarms), bailout)
 
 
-def _errors(state: DapState, cdu) -> None:
-    """CALCPERR and QERRCALC on the given CDUs: PERROR, QERROR, RERROR (rad) with the lag angles."""
+def _errors(state: DapState, cdu, p: bool = True, qr: bool = True) -> None:
+    """CALCPERR (p) and QERRCALC (qr) on the given CDUs: PERROR, QERROR, RERROR (rad) with the lag angles."""
     m11, m21, m22, m31, m32 = state.m_matrix
-    dx = cdu_to_rad(cdu_difference(cdu[0], state.cdud[0]))
     dy = cdu_to_rad(cdu_difference(cdu[1], state.cdud[1]))
-    dz = cdu_to_rad(cdu_difference(cdu[2], state.cdud[2]))
-    state.errors = [m11 * dy + dx + state.lag[0],
-                    m21 * dy + m22 * dz + state.lag[1],
-                    m31 * dy + m32 * dz + state.lag[2]]
+    if p:
+        dx = cdu_to_rad(cdu_difference(cdu[0], state.cdud[0]))
+        state.errors[0] = m11 * dy + dx + state.lag[0]
+    if qr:
+        dz = cdu_to_rad(cdu_difference(cdu[2], state.cdud[2]))
+        state.errors[1] = m21 * dy + m22 * dz + state.lag[1]
+        state.errors[2] = m31 * dy + m32 * dz + state.lag[2]
 
 
 def _shutdown(state: DapState) -> None:
@@ -342,6 +358,7 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
     state.jask_in_progress = True
     segments: list = []
     alarms: list = []
+    writes: list = []
     turnon = None
 
     # --- estimator
@@ -360,7 +377,7 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
         if inputs.mode != "AUTO" or not state.xovinhib:
             segments.append("DETENTCK")               # P66 (XOVINHIB clear) or attitude hold: stick in detent
         # PURGENCY
-        _errors(state, cdu_late)
+        _errors(state, cdu_late, qr=False)
         state.edot[0] = state.omega[0] - state.omegad[0]
         segments.append("PURGENCY")
         law = tjetlaw(state.errors[0], state.edot[0], state.block.p, state.block.flat, state.block.zone3lim,
@@ -379,11 +396,12 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
             segments.extend(segs)
             alarms.extend(al)
             if on:
-                turnon = len(segments) - 1
+                turnon = len(segments) - len(segs)
+        writes.append((len(segments) - 1, state.channel5, state.channel6))
     # --- QRAXIS
     state.edot[2] = _limit(state.omega[2] - state.omegad[2])
     state.edot[1] = _limit(state.omega[1] - state.omegad[1])
-    _errors(state, cdu_late)                          # QERRCALC (CALLQERR: AUTO, or not in rate command)
+    _errors(state, cdu_late, p=False)                 # QERRCALC (CALLQERR: AUTO, or not in rate command)
     segments.append("QRAXIS")
     gts = False
     if state.cotroler > 0:
@@ -411,27 +429,36 @@ def dap_pass(state: DapState, inputs: PassInputs) -> PassResult:
     if gts:
         segments.extend(gts_law(state))
     if rcs:
-        segs, al, on = _rcs_uv(state, inputs)
+        segs, al, on, uv_writes = _rcs_uv(state, inputs)
         if on is not None:
             turnon = len(segments) + on
+        writes.extend((len(segments) + i, c5, c6) for i, c5, c6 in uv_writes)
         segments.extend(segs)
         alarms.extend(al)
     segments.append("CLOSEOUT")
     state.jask_in_progress = False                    # ENDJASK: DAPZRUPT := NEGMAX
-    return _result(state, "PAXIS", front, segments, gts, False, turnon=turnon, alarms=alarms)
+    return _result(state, "PAXIS", front, segments, gts, False, turnon=turnon, alarms=alarms, writes=writes)
 
 
 def _limit(x: float) -> float:
+    """A rate word's POSMAX/NEGMAX limit at pi/4 rad/s (OVERSUB, ROT-TOUV overflow)."""
     lim = C.RATE_LIMIT_RADPS
     return lim if x > lim else (-lim if x < -lim else x)
 
 
+def _limit_pi(x: float) -> float:
+    """ROT-TOUV's overflow limit for an angle at pi."""
+    return pi if x > pi else (-pi if x < -pi else x)
+
+
 def _rcs_uv(state: DapState, inputs: PassInputs):
-    """RCS: the Q,R law in U,V.  Returns (segments, alarms, index of the segment that turned TIME6 on)."""
+    """RCS: the Q,R law in U,V.  Returns (segments, alarms, index of the segment that turned TIME6 on,
+    ((segment index, channel5, channel6), ...) of its channel writes)."""
     b = state.block
     state.cotroler = 0
     segs = ["RCS_QR"]
     alarms = []
+    writes = []
     turnon = None
     cq, cr = b.coeffq, b.coeffr
     eq, er = state.edot[1], state.edot[2]
@@ -443,7 +470,7 @@ def _rcs_uv(state: DapState, inputs: PassInputs):
         state.cotroler = -1
         segs.append("CHEKSTIK")
     qe, re = state.errors[1], state.errors[2]
-    state.uv_errors = [-cq * qe + cr * re, cq * qe + cr * re]                  # UERROR, VERROR (STILLRCS)
+    state.uv_errors = [_limit_pi(-cq * qe + cr * re), _limit_pi(cq * qe + cr * re)]   # UERROR, VERROR (STILLRCS)
     for axis, name in ((2, "V"), (1, "U")):           # TJLAW: V first (AXISCTR 1), then U
         k = axis - 1
         if state.skip[k] == 0:
@@ -464,13 +491,15 @@ def _rcs_uv(state: DapState, inputs: PassInputs):
             write_axis(state, V_INDEX)
             state.skip = [4, 4]
             segs.append("XTRANS")
+            writes.append((len(segs) - 1, state.channel5, state.channel6))
             break
         s2, al, on = dorotat(state, axis, law.numbert, inputs.loscalar)
+        if on:
+            turnon = len(segs)
         segs.extend(s2)
         alarms.extend(al)
-        if on:
-            turnon = len(segs) - 1
-    return segs, alarms, turnon
+        writes.append((len(segs) - len(s2), state.channel5, state.channel6))
+    return segs, alarms, turnon, writes
 
 
 def t6rupt(state: DapState) -> T6Result:

@@ -138,7 +138,8 @@ class DapState:
     # --- flags (DAPBOOLS etc.); fresh start BOOLSTRT 21322 sets USEQRJTS and DRIFTBIT
     useqrjts: bool = True
     driftbit: bool = True
-    xovinhib: bool = True                                        # XOVINHIB: P63 below 30 kft and P64; clear in P66
+    xovinhib: bool = False                                       # DAPBOOLS XOVINHIB (BOOLSTRT: clear); SERVICER
+                                                                 # sets it below 30,000 ft, VRTSTART (P66) clears it
     accsokay: bool = False                                       # DAPBOOLS ACCSOKAY (set at the end of 1/ACCS)
     dsplyalt: bool = False                                       # RCSFLAGS bit 4 (NEEDLER on alternate passes)
     db: float = C.MAXDB_RAD                                      # DB (fresh start MAXDB 5 deg)
@@ -149,7 +150,7 @@ class DapState:
     idler_job_requested: bool = False                            # RCSFLAGS bit 13
     downtork: list = field(default_factory=lambda: [0.0] * 6)    # DOWNTORK (+/- per axis, jet-s)
     # --- display and U,V working words
-    needle_init: int = 0                                         # RCSFLAGS bits 3,2: 4 first NEEDLER pass, 2 second, 0 run
+    needle_init: int = 0                                         # RCSFLAGS bits 3,2: 4 first, 2 second pass, 0 run
     ak: list = field(default_factory=lambda: [0.0, 0.0, 0.0])    # AK, AK1, AK2 (needle inputs, rad)
     uv_errors: list = field(default_factory=lambda: [0.0, 0.0])  # UERROR, VERROR (rad)
     uv_rates: list = field(default_factory=lambda: [0.0, 0.0])   # OMEGAU, OMEGAV (rate errors, rad/s)
