@@ -7,9 +7,10 @@ Two DAPs exist, chosen by the scenario (tloss/scenario.py [options] attitude):
   validation offset, guidance/plant/disturbance.py, when the scenario has one) and charges exactly the MCT
   of the path the code took: the ``front`` segments at interrupt level (inhibited), then ``JASK_OP`` and the
   ``segments`` as the jask (interruptible, ahead of every job), each segment's MCT from costs.toml [dap].
-  The RCS channels are written, and TIME6 armed (``Machine.arm_t6``), at the end of the segment whose JTLST
-  turned TIME6 on (``JetProgram.turnon_segment``), else at the end of the jask; the trim-gimbal bits of
-  channel 12 after the front end when PAXFILT ran ACDT+C12, else at the end of the jask.  Each T6RUPT runs
+  The RCS channels are written at the end of each segment that writes them (``JetProgram.writes``: WRITEP,
+  WRITEU, WRITEV), TIME6 armed (``Machine.arm_t6``) at the end of the segment whose JTLST turned it on
+  (``JetProgram.turnon_segment``); the trim-gimbal bits of channel 12 after the front end when PAXFILT ran
+  ACDT+C12, else at the end of the jask.  Each T6RUPT runs
   ``guidance.dap.t6rupt`` (T6JOB: the due axis's channel write, TIME6 re-armed for the next event) and costs
   its segment.  DAPIDLER's NOVAC of 1/ACCSET (PRIO 27) is a real job (``accset``); SERVICER's 1/ACCS every
   2 s is job work in SERVICER (``servicer_accs``, called from jobs/servicer.py).
@@ -17,8 +18,7 @@ Two DAPs exist, chosen by the scenario (tloss/scenario.py [options] attitude):
   OCT 32000 (P-AXIS_RCS_AUTOPILOT p.1413); the machine raises it when it takes the T5 request
   (executive/processor.py), and the restart hook (``restart``) puts the DAP on DAPIDLER (STARTSB1).
   Simplifications: the pass is computed at its T5RUPT instant (guidance/dap/passes.py says what that
-  implies); the channel writes of one pass are made at one instant (above), not at each WRITEP/WRITEU/
-  WRITEV of the listing (they lie within the jask's ~20 ms); the T5 period is the machine's fixed, phase-
+  implies), its writes then happen at their segments' ends; the T5 period is the machine's fixed, phase-
   locked one, so DAPIDLER's re-phasing of TIME5 (TS instead of ADS) is not modelled; the ~25 MCT of lead-in
   and PAXIS before BAILOUT 32000 are not charged.
 
@@ -182,15 +182,24 @@ def _paxis(m, fp):
         d.write_gimbal(gimbal.drive, gimbal.channel12)
         return
     yield ops.JASK_OP
-    k = jets.turnon_segment
-    if k is not None:
-        yield (W, d.ticks(segs[:k + 1]), 0)
-        d.write_jets(jets.channel5, jets.channel6, "PAXIS")
-        d.arm_t6(jets.time6)
-        yield (W, d.ticks(segs[k + 1:]), 0)
-    else:
-        yield (W, d.ticks(segs), 0)
-        d.write_jets(jets.channel5, jets.channel6, "PAXIS")
+    # the jask up to each channel 5/6 write (WRITEP / WRITEU / WRITEV) and the JTLST that turned TIME6 on,
+    # each at the end of the segment that made it; then the rest of the jask
+    actions = {}
+    for k, ch5, ch6 in jets.writes:
+        actions.setdefault(k, []).append((ch5, ch6))
+    turnon = jets.turnon_segment
+    if turnon is not None:
+        actions.setdefault(turnon, [])
+    done = 0
+    for k in sorted(actions):
+        yield (W, d.ticks(segs[done:k + 1]), 0)
+        done = k + 1
+        for ch5, ch6 in actions[k]:
+            d.write_jets(ch5, ch6, "PAXIS")
+        if k == turnon:
+            d.arm_t6(jets.time6)
+    yield (W, d.ticks(segs[done:]), 0)
+    d.write_jets(jets.channel5, jets.channel6, "PAXIS")     # (no change unless a write was not listed)
     d.write_gimbal(gimbal.drive, gimbal.channel12)
     fm = d.mct(front)
     m.trace.emit(m.env.now, "dap_pass", "PAXIS", entry, fm + d.mct(segs), fm, res.gts, ",".join(front + segs),

@@ -12,7 +12,9 @@ History of regenerations (each with the reason, and what was shown to stay the s
   LM131R1 DAP (tasks/dap.py: pass costs by path, T6RUPT, 1/ACCS in SERVICER; new dap_pass, t6rupt, jets,
   gimbal records and the summary's ``dap`` block).  Shown first: every case run with
   options.attitude = "approximation" (the former plant and fixed-cost DAP) gives summaries, record counts,
-  ``trace_sha256`` and ``schedule_sha256`` byte-identical to the previous fixtures.
+  ``trace_sha256`` and ``schedule_sha256`` byte-identical to the fixtures before issue 11.  (One
+  regeneration for the issue; redone once in the branch after merging the DAP's final costs and its
+  per-segment channel writes, with the same check repeated.)
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).

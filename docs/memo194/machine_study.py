@@ -46,8 +46,8 @@ def scenario_text(config: str, clicks=(), duration_s: float = DURATION_S, seed: 
     """apollo14-p64 as a scenario file with [p64] config (+ other [p64] keys) and lpd_click events
     [(t_s, az, el)].  ``attitude``: the plant's attitude model and DAP ([options] attitude); this study's
     tables (machine_results.md) were made with the "approximation" (the fixed-cost DAP stand-in), before
-    the LM131R1 DAP became the default (issue 11: with it B's final yaw is 1.80 deg at TLOSS 0 against the
-    standalone 2.27, and A's 1.40 deg falls below B's)."""
+    the LM131R1 DAP became the default (issue 11: with it the final yaw is A -2.06, B +0.19, C +1.66 deg at
+    TLOSS 0, against the standalone +2.56, +2.27, +1.62; tests/test_p64_machine_memo194.py)."""
     extra = [f"{k} = {json.dumps(v)}" for k, v in (p64 or {}).items()]
     lines = ["[scenario]", f'name = "apollo14-p64-m194-{config}"', 'program = "LUMINARY178"',
              f"duration_s = {duration_s}", "after_touchdown_s = 2.0", f"seed = {seed}", "",

@@ -33,7 +33,7 @@ def _of(records, kind):
 def test_pass_cost_is_the_sum_of_its_costed_segments():
     """Every dap_pass record's MCT is the [dap] costs of the segments its path names, and the CPU ledger
     (an independent account kept by the processor) charged exactly those passes to RUPT:T5 + JASK:T5."""
-    s, recs, _ = _run("hover-disturbed", 10.0)
+    s, recs, _ = _run("hover-disturbed", 10.05)          # the pass at 9.97 s has ended by 10.05 s
     passes = _of(recs, "dap_pass")
     assert len(passes) == 100
     for tick, _, _, (entry, mct, front, gts, path, cdu) in passes:

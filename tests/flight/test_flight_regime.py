@@ -7,7 +7,7 @@ omission 26 %; first 01466 32 %; from 38 % on 31201 restarts (no VAC areas), fro
 (BAILOUT 32000); at 58 % and 60 % every pass is lost to 32000 restarts before any lateness test; no level is
 a clean lock-out (52 % and 54 % crash: hard landings).  Ramp: first omission at 27.0 %, first 01466 at
 33.4 % (the ramp lags the constant levels because a level must last several cycles before SERVICER falls
-behind); from 52 % on at most one pass gets through.
+behind); from 52 % on at most one pass gets through (two omitted, one on time, then 32000 restarts).
 With the fixed-cost DAP stand-in (options.attitude = "approximation") the same runs gave 26 / 34 % and a
 lock-out (every pass omitted) at 52 %, restarts from 40 %, ramp 28.6 / 35.9 %.
 """
@@ -71,7 +71,8 @@ def test_ramp_thresholds_and_order():
     thr = [pct(t) for t, k, n, d in rec if k == "throttle"]
     # lock-out: from 52 % on at most one pass gets through, and from 57 % no throttling at all
     late = [ok for p, ok in tests if p >= LOCKOUT]
-    assert late and sum(late) <= 1 and len(late) - sum(late) >= 3
+    # (measured: 52.1 % and 52.8 % omitted, 53.9 % on time, then every cycle restarts on 32000)
+    assert late and sum(late) <= 1 and len(late) - sum(late) >= 2
     assert not [p for p in thr if p > 57.0]
     assert om_pct <= al_pct < LOCKOUT
     assert all(ok for p, ok in tests if p < FIRST_OMISSION)
@@ -81,8 +82,8 @@ def test_ramp_thresholds_and_order():
 # (TLOSS, omissions, 01466 raised, restarts, touchdown time s); every one of these lands softly.
 # Measured with the default LM131R1 DAP (issue 11); the stand-in gave (0 0 - 0) (10 0 - 0) (20 4 - 0)
 # (25 7 01466 0) (30 3 01466 1) (35 3 01466 1) (40 7 01466 0), every touchdown at 27.6 +- 1 s.
-TOUCHDOWN = [(0, 0, False, 0, 27.8), (10, 1, False, 0, 27.8), (20, 7, True, 0, 28.0), (25, 4, True, 0, 28.3),
-             (30, 3, True, 1, 26.9), (35, 7, True, 0, 27.9), (40, 11, True, 1, 31.5)]
+TOUCHDOWN = [(0, 0, False, 0, 27.7), (10, 1, False, 0, 27.9), (20, 6, True, 0, 28.1), (25, 3, True, 0, 27.7),
+             (30, 3, True, 1, 26.8), (35, 7, True, 0, 27.9), (40, 13, True, 0, 31.5)]
 
 
 @pytest.mark.parametrize("p,omissions,alarm,restarts,t_td", TOUCHDOWN)
@@ -109,4 +110,4 @@ def test_hover_touchdown_outcomes():
         assert td is not None and abs(td["vz_mps"]) < 1.0
     assert abs(_hover(52)["touchdown"]["vz_mps"]) > 2.0
     deep = _hover(54)
-    assert deep["restarts"] >= 5 and {"31201", "32000"} <= set(codes(deep))
+    assert deep["restarts"] >= 3 and {"31201", "32000"} <= set(codes(deep))

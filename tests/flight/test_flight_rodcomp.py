@@ -46,12 +46,9 @@ def test_early_auto_p66_interleaves_in_rodcomp_and_throttle_jumps():
     r1 = summary("hover-lr-bypassed", program="LM131R1", tloss=26.0)
     assert early["rodcomp_max_concurrency"] >= 2
     assert early["p66"]["omissions"] == 0 and "01466" not in codes(early)     # no 2LATE466 in this build
-    assert early["throttle"]["max_step_pct"] > 40.0 > 10 * NOMINAL_STEP_HOVER
-    assert r1["rodcomp_max_concurrency"] == 1
-    # LM131R1's throttle steps stay nominal below its first omission (24 %); at 26 % the default LM131R1 DAP
-    # (issue 11) already gives 14 silent omissions, and the pass after one steps 1.42 % (the fixed-cost
-    # stand-in: 6 omissions, steps within NOMINAL_STEP_HOVER)
-    r1 = summary("hover-lr-bypassed", program="LM131R1", tloss=24.0)
+    # (measured with the default LM131R1 DAP: 15.1 % at 26 %, 50.7 % at 30 %; the fixed-cost stand-in gave
+    # more than 40 % already at 26 %)
+    assert early["throttle"]["max_step_pct"] > 10 * NOMINAL_STEP_HOVER
     assert r1["rodcomp_max_concurrency"] == 1 and r1["throttle"]["max_step_pct"] <= NOMINAL_STEP_HOVER
     # and it stays so at higher TLOSS (seed-independent)
     for seed in (1, 2):
