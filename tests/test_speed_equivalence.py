@@ -12,6 +12,15 @@ History of regenerations (each with the reason, and what was shown to stay the s
   ``cpu.by_activity`` (tloss.metrics, from the ``cpu`` records); with those two keys removed both
   summaries equal the previous fixtures' exactly, and ``trace_sha256``, ``schedule_sha256``, the
   record counts, kinds, head and tail are unchanged for every case (the trace did not change).
+- issue 11 (the LM131R1 DAP in the loop): the default attitude model became the rigid body flown by the
+  LM131R1 DAP (tasks/dap.py: pass costs by path, T6RUPT, 1/ACCS in SERVICER; new dap_pass, t6rupt, jets,
+  gimbal records and the summary's ``dap`` block).  Shown first: every case run with
+  options.attitude = "approximation" (the former plant and fixed-cost DAP) gives summaries, record counts,
+  ``trace_sha256`` and ``schedule_sha256`` byte-identical to the fixtures before issue 11.  (One
+  regeneration for the issue; redone once in the branch after merging the DAP's final costs and its
+  per-segment channel writes, with the same check repeated; and once more on main after the merge with the budget,
+  Luminary 099 and V16N68 work: with options.attitude = "approximation" every case equals main's fixtures
+  byte for byte.)
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).

@@ -279,6 +279,9 @@ def human_summary(s: dict, lateness_test: bool | None = None) -> str:
                  f"stolen {pc(cpu.get('stolen'))}; largest throttle step "
                  f"{_num((g('throttle') or {}).get('max_step_pct'), 1)} %")
     lines += _budget_lines(cpu)
+    dap = g("dap")
+    if dap:
+        lines.append(dap_line(dap, g("sim_end_s")))
     return "\n".join(lines) + "\n"
 
 
@@ -323,6 +326,21 @@ def _note_tloss_replaced(args) -> None:
     if own is not None:
         print(f"tloss: note: --tloss {_g(args.tloss)} replaces the scenario's own TLOSS model "
               f"({tloss_words(own)}) with a constant", file=sys.stderr)
+
+def dap_line(dap: dict, sim_end_s) -> str:
+    """The DAP summary in one line: passes and their cost, T6RUPTs and jet firings (per minute), GTS, overruns."""
+    minutes = (sim_end_s or 0.0) / 60.0
+
+    def per_min(n):
+        return f"{n / minutes:.0f}/min" if minutes > 0 else "?"
+
+    def r(x):
+        return "?" if x is None else f"{x:.0f}"
+
+    return (f"DAP: {dap.get('passes')} passes of {r(dap.get('mct_min'))}-{r(dap.get('mct_max'))} MCT "
+            f"(mean {r(dap.get('mct_mean'))}), {dap.get('gts_passes')} on the trim gimbal; "
+            f"{dap.get('t6rupts')} T6RUPTs ({per_min(dap.get('t6rupts', 0))}), {dap.get('rcs_firings')} jet "
+            f"firings ({per_min(dap.get('rcs_firings', 0))}); overruns {dap.get('overruns')}")
 
 
 def trace_text(records, path: str, meta: dict) -> str:
@@ -775,6 +793,7 @@ def build_parser() -> Parser:
     _add_timeline(sub)
     _add_budget(sub)
     _add_listings(sub)
+    _add_study(sub)
     add_check_parser(sub)
     return p
 
@@ -913,6 +932,47 @@ def _add_listings(sub) -> None:
                         description="List the program revisions, one a line.",
                         epilog="example:\n  tloss programs", formatter_class=Formatter)
     pr.set_defaults(func=cmd_programs)
+
+
+def _add_study(sub) -> None:
+    st = sub.add_parser("study", help="run a named study (memo143)", formatter_class=Formatter,
+                        description="Run a named study on the machine and print its result.\n"
+                                    "memo143: Luminary Memo 143's automatic-P66 oscillation with the thrust held\n"
+                                    "at hover, at the soft throttle stop and at maximum thrust (the rigid-body\n"
+                                    "plant and the LM131R1 DAP; tloss/memo143.py).",
+                        epilog="examples:\n  tloss study memo143\n  tloss study memo143 --json\n"
+                               "  tloss study memo143 --plot memo143.png")
+    st.add_argument("name", choices=("memo143",), help="the study")
+    st.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
+    st.add_argument("--plot", metavar="FILE",
+                    help="also plot the attitude (CDUY) against time to FILE (.png, .svg, .pdf; no suffix: both)")
+    st.set_defaults(func=cmd_study)
+
+
+def cmd_study(args) -> int:
+    from . import memo143
+    from .plot import targets
+
+    if args.plot:
+        targets(args.plot)                        # a bad name is bad input before the runs
+    results = [memo143.run_case(c) for c in memo143.CASES]
+    keys = ("case", "thrust_n", "k", "period_s", "growth_pct_per_cycle")
+    out = {"cases": [{k: r[k] for k in keys} for r in results]}
+    if args.plot:
+        memo143.plot(results, args.plot)
+    if args.json:
+        _out(_dump(out) + "\n")
+        return 0
+
+    def r1(x, unit=""):
+        return "none" if x is None else f"{x:.1f}{unit}"
+
+    lines = ["Memo 143 on the machine (automatic P66, thrust held, 0.3 m/s downrange error):"]
+    for c in out["cases"]:
+        lines.append(f"  {c['case']:<10} thrust {c['thrust_n'] / 1000:.1f} kN, k {c['k']:.2f}: period "
+                     f"{r1(c['period_s'], ' s')}, growth {r1(c['growth_pct_per_cycle'], ' %')} per cycle")
+    _out("\n".join(lines) + "\n")
+    return 0
 
 
 def main(argv=None) -> int:

@@ -91,8 +91,14 @@ def test_p66_display_is_a_separate_novac_job_on_099():
     assert [d[1:] for k, n, d in w if k == "prio"] == [(0o20, 0o33), (0o22, 0o33)]
     ends = {(n, t) for t, k, n, d in rec if k == "job_end"}
     news = {(n, t) for t, k, n, d in rec if k == "job_new" and n == "MAKEPLAY"}
-    # REGODSPR returns at once and ENDLLJOB follows: the guidance job ends at the MAKEPLAY's creation tick
-    assert {t for _, t in news} <= {t for n, t in ends if n in ("SERVICER", "RODJOB")}
+    # REGODSPR returns at once and ENDLLJOB follows: after the MAKEPLAY's creation the guidance job runs
+    # no code of its own before it ends (an interrupt held off by its INHINT may come first: with the
+    # LM131R1 DAP's 1/ACCS in SERVICER the 2.73-s pass ends just as a DOWNRUPT is due)
+    for t_new in sorted(t for _, t in news):
+        t_end = min(t for n, t in ends if n in ("SERVICER", "RODJOB") and t >= t_new)
+        between = [r for r in rec if t_new <= r[0] <= t_end and r[1] == "hold"]
+        assert all(r[2].startswith("RUPT:") or r[2] == "EXEC" for r in between), between
+        assert t_end - t_new < 2_000                 # at most one short interrupt (DOWNRUPT: 69 MCT)
     assert not [r for r in rec if r[1] == "sleep"]                     # nobody sleeps in a 099 hover
 
 
@@ -106,8 +112,13 @@ def test_lm131r1_sleeps_in_reflash_holding_its_vac():
 
 
 def test_restart_burst_fits_one_more_job_on_099_and_alarms_1202():
-    s99, r99 = traced("restart-burst", program="LUMINARY099", duration_s=12.0)
-    s131, r131 = traced("restart-burst", program="LM131R1", duration_s=12.0)
+    # The count is hand-derived for the burst at 10.24 s finding only LRHJOB (and on LM131R1 the sleeping
+    # display job) in the core sets.  With the LM131R1 DAP's passes and 1/ACCS the 099 ROD job of 10.06 s
+    # is still running at 10.24 s and holds one more core set (6, 6): a timing coincidence, not the
+    # scheduling difference under test, so the burst is run on the fixed-cost DAP stand-in.
+    fixed = [["options.attitude", "approximation"]]
+    s99, r99 = traced("restart-burst", program="LUMINARY099", duration_s=12.0, sets=fixed)
+    s131, r131 = traced("restart-burst", program="LM131R1", duration_s=12.0, sets=fixed)
     assert [a["code"] for a in s99["alarms"]] == ["01202"] and s99["restarts"] == 1
     assert [a["code"] for a in s131["alarms"]] == ["31202"]
 
