@@ -14,6 +14,14 @@ Tolerances:
 - C: no erection on the final pass, so the final-pass frame rotation is exactly 0 (not a tolerance).
 - A worst: the final-pass frame rotation |dpsi| of A exceeds B's in every redesignation case
   (observed ratio 1.5..9.6), and A, B share the trajectory up to the final pass (identical yaw before it).
+
+These runs (machine_study.scenario_text, and the sweep below) select options.attitude = "approximation",
+the attitude model and fixed-cost DAP stand-in the study was made with.  With the LM131R1 DAP on the rigid
+body (the default since issue 11) the yaw at P64 terminus moves (seed 1, TLOSS 0, no redesignation): final
+yaw A -2.06, B +0.19, C +1.66 deg (approximation +2.53, +2.32, +1.64), final-pass frame rotation A +64.9,
+B +23.5, C 0 mrad (approximation -11.2, -7.4, 0), CDUXD before the final pass +1.18 deg (approximation
++2.07): the B bias of "about 2 deg" is not reproduced, |dpsi| A > B > C = 0 still holds.  apollo14-p64
+with the default DAP at 20 % TLOSS runs out of VAC areas (31201, 14 restarts) and does not land.
 """
 from __future__ import annotations
 
@@ -89,9 +97,14 @@ def test_all_seven_redesignations_a_worst():
 
 
 def test_sweep_rows_carry_p64_timing_handover_and_p66(tmp_path):
+    # apollo14-p64 with the attitude model these bounds were measured with (options.attitude =
+    # "approximation"); the default LM131R1 DAP gives other yaw and load figures (module docstring)
+    scen = tmp_path / "apollo14-p64-approx.toml"
+    text = (ROOT / "tloss/scenarios/apollo14-p64.toml").read_text()
+    scen.write_text(text.replace("[scenario]", "[options]\nattitude = \"approximation\"\n\n[scenario]", 1))
     out = tmp_path / "sw"
     cmd = [sys.executable, "-c", "import sys; from tloss.cli import main; sys.exit(main())", "sweep",
-           "--scenario", "apollo14-p64", "--tloss", "0,20", "--executor", "serial", "--out", str(out), "--json"]
+           "--scenario", str(scen), "--tloss", "0,20", "--executor", "serial", "--out", str(out), "--json"]
     subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, text=True)
     rows = {float(r["tloss_percent"]): r for r in csv.DictReader(open(out / "results.csv"))}
     for t, r in rows.items():
@@ -119,7 +132,10 @@ def _checked(tloss, skip=()):
     return invariants.check(tr.records, skip=skip, **options_from_header(trace_header(cfg, s)))
 
 
-@pytest.mark.parametrize("tloss", [0, 20])
+# 20 %: with the LM131R1 DAP on the branch that brought it, this run restarted (31201) at the P64->P66
+# hand-over and GUIDRESTART's omission reported an old CNTTHROT of -3 where rule_01466 counted -2; on main,
+# with Luminary 099's P64 hand-over changes, the run keeps every invariant (the -3 case is not reached)
+@pytest.mark.parametrize("tloss", [0, 15, 20])
 def test_p64_detail_trace_passes_the_invariants(tloss):
     # pool_limits has its own test below
     assert _checked(tloss, skip=("pool_limits",)) == []

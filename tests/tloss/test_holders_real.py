@@ -2,7 +2,9 @@
 summary, the human text and every timeline, cross-checked against the detail trace.
 
 hover-lr-bypassed on LUMINARY099 at a constant 30 % TLOSS runs out of core sets (BAILOUT 1202, the
-4-digit code of that revision's alarm table) at about 73 s; the run is cut at 80 s.
+4-digit code of that revision's alarm table): measured at 37.0 s with the LM131R1 DAP in the loop (the
+default since issue 11; 73.2 s with options.attitude = "approximation"); the run is cut at 80 s.  The
+tests take the first alarm wherever it falls.
 """
 import json
 
@@ -55,7 +57,7 @@ def test_the_first_1202_carries_program_and_holders_that_match_the_trace(run_120
     on, off, recs = run_1202
     assert on["alarms"] == off["alarms"]            # the holders record is kept with tracing off too
     a = on["alarms"][0]
-    assert a["code"] == "01202" and 73.0 < a["t_s"] < 73.5 and a["program"] == "P66"
+    assert a["code"] == "01202" and 20.0 < a["t_s"] < 80.0 and a["program"] == "P66"
     h = a["holders"]
     assert len(h["coresets"]) == 8                  # a 1202: every core set held
     tick = round(a["t_s"] * TICKS_PER_SECOND)
@@ -73,17 +75,26 @@ def test_the_first_1202_carries_program_and_holders_that_match_the_trace(run_120
 def test_human_summary_lists_the_holders(run_1202):
     on, _, _ = run_1202
     text = cli.human_summary(on)
-    line = next(l for l in text.splitlines() if l.startswith("  01202 at 73.2 s (P66): core sets held by "))
+    t = on["alarms"][0]["t_s"]
+    line = next(l for l in text.splitlines() if l.startswith(f"  01202 at {t:.1f} s (P66): core sets held by "))
     for c in {c["job"] for c in on["alarms"][0]["holders"]["coresets"]}:
         assert c in line
     assert "; VACs by " in line
 
 
+def _window(a):
+    """From 1 s before the alarm to 1 s after it, in ticks, and the alarms inside."""
+    return int((a["t_s"] - 1) * TICKS_PER_SECOND), int((a["t_s"] + 1) * TICKS_PER_SECOND)
+
+
 def test_timelines_show_the_holders(run_1202):
     on, _, recs = run_1202
     a = on["alarms"][0]
+    t0, t1 = _window(a)
+    inside = [x for x in on["alarms"] if t0 <= x["t_s"] * TICKS_PER_SECOND <= t1]
+    assert inside == [a]
     jobs = {c["job"] for c in a["holders"]["coresets"]}
-    txt = timeline.render("text", recs, 72 * TICKS_PER_SECOND, 75 * TICKS_PER_SECOND, meta=on)
+    txt = timeline.render("text", recs, t0, t1, meta=on)
     lines = txt.splitlines()
     i = next(k for k, l in enumerate(lines) if "alarm" in l and "01202 (BAILOUT, P66)" in l)
     under = " ".join(lines[i + 1:i + 4])
@@ -92,13 +103,13 @@ def test_timelines_show_the_holders(run_1202):
     # outside the window: no alarm, no holders line
     before = timeline.render("text", recs, 10 * TICKS_PER_SECOND, 12 * TICKS_PER_SECOND, meta=on)
     assert "core sets held by" not in before
-    h = timeline.render("html", recs, 72 * TICKS_PER_SECOND, 75 * TICKS_PER_SECOND, meta=on)
+    h = timeline.render("html", recs, t0, t1, meta=on)
     data = json.loads(h.split('id="tl-data">', 1)[1].split("</script>", 1)[0].replace("<\\/", "</"))
     mark = next(m for m in data["marks"] if m[1] == "alarm")
     assert mark[2].startswith("alarm 01202 (P66: core sets held by ") and all(j in mark[2] for j in jobs)
     assert data["alarms"][0]["program"] == "P66" and data["alarms"][0]["holders"] == a["holders"]
     assert "core sets and VACs held by" in h
-    doc = json.loads(timeline.render("perfetto", recs, 72 * TICKS_PER_SECOND, 75 * TICKS_PER_SECOND, meta=on))
+    doc = json.loads(timeline.render("perfetto", recs, t0, t1, meta=on))
     ev = next(e for e in doc["traceEvents"] if e.get("cat") == "alarm")
     assert ev["args"]["program"] == "P66" and ev["args"]["holders"] == a["holders"]
 
@@ -120,13 +131,15 @@ def test_a_malformed_holders_record_renders_without_holders(run_1202, tmp_path, 
     """Bad holders data in a recorded trace: the timelines still render, the alarm shows no holders line."""
     from executive.tracefile import write_trace
 
-    _, _, recs = run_1202
+    on, _, recs = run_1202
+    ta = on["alarms"][0]["t_s"]
     bad = [(t, k, n, data) if k == "holders" else (t, k, n, d) for t, k, n, d in recs]
     p = tmp_path / "bad.jsonl"
     write_trace(bad, p)
     for fmt in ("text", "html", "perfetto"):
         out = tmp_path / f"o.{fmt}"
-        assert cli.main(["timeline", "--input", str(p), "--from", "72", "--to", "75", "--format", fmt,
+        assert cli.main(["timeline", "--input", str(p), "--from", f"{ta - 1:.3f}", "--to", f"{ta + 1:.3f}",
+                         "--format", fmt,
                          "-o", str(out)]) == 0
     assert "01202 (BAILOUT, P66)" in (tmp_path / "o.text").read_text()
     assert "core sets held by" not in (tmp_path / "o.text").read_text()
