@@ -522,6 +522,15 @@ FIELDS = {
         ("flundisp", "false", "FLUNDISP: P66 passes end without a display"),
         ("job_cost_scale", "1.0", "multiplies every job cost of the cost table (sensitivity)"),
         ("radar_interlock", "false", "RADSTALL's two-readers check, BAILOUT 1210/31210 (off by default)"),
+        ("attitude", '"rigidbody"', 'the rigid-body LM under the LM131R1 DAP; "approximation": the old stand-in'),
+        ("dap_deadband_deg", "1.0", "the DAP's deadband, deg (default: the program's own, 0.3 in P64/P66)"),
+    ],
+    "disturbance": [
+        ("cdu_offset", "{ amplitude_deg = 1.5, periods_s = [7.0, 11.0, 13.0], update_ms = 10.0 }",
+         "open loop: A sin(2 pi t / T) per CDU axis on what the DAP reads; 1 MCT per count"),
+        ("torque", "{ constant_nm = [0.0, 0.0, 0.0], amplitude_nm = [0.0, 200.0, 0.0], "
+                   "period_s = [1.0, 11.0, 1.0], phase_deg = [0.0, 0.0, 0.0] }",
+         "closed loop: a body torque c + a sin(2 pi t / T + phase) per axis (P, Q, R)"),
     ],
     "tloss": [
         ("percent", "0.0", "constant TLOSS, % of processor time stolen (0 <= percent < 100)"),
@@ -605,7 +614,7 @@ def template(name: str) -> str:
            "# Any key can also be set on the command line: --set TABLE.KEY=VALUE (e.g. --set initial.h_m=30).",
            "# The seed changes only the landing-radar noise.", ""]
     out += head + ([""] if head else [])
-    for table in ("scenario", "initial", "options", "padload", "tloss", "p64"):
+    for table in ("scenario", "initial", "options", "disturbance", "padload", "tloss", "p64"):
         have = raw.get(table)
         if table == "padload":
             if have:
@@ -625,6 +634,7 @@ def template(name: str) -> str:
             continue
         on_table = have is not None
         doc = {"scenario": "", "initial": "the LM at t = 0", "options": "",
+               "disturbance": "validation disturbances of the attitude loop (rigidbody only)",
                "tloss": "exactly one of the four models", "p64": "start at high gate in P64"}[table]
         head_line = f"{'' if on_table else '# '}[{table}]"
         out.append(f"{head_line:<44} # {doc}" if doc else head_line)

@@ -23,9 +23,13 @@ LATE = {"sources": [{"rate": 6400, "start_s": 0.0, "stop_s": 30.0},
 
 
 def _run(program, interlock, tloss_model=LATE, duration=30.0, scenario="apollo13-p66"):
+    # The overlap of the two reads is hand-derived for the fixed-cost DAP stand-in's timing; the LM131R1
+    # DAP's extra load (1/ACCS in SERVICER) moves the reads and brings 01466s at 22.5 % first, so these
+    # runs keep the stand-in (options.attitude = "approximation").
     tr = Trace(detail=False)
     s = runner.run(runner.build_config(scenario, program=program, duration_s=duration,
-                                       tloss_model=tloss_model, radar_interlock=interlock), tr)
+                                       tloss_model=tloss_model, radar_interlock=interlock,
+                                       sets=[["options.attitude", "approximation"]]), tr)
     return s, list(tr.records)
 
 
