@@ -76,8 +76,9 @@ _K = [
          "who held the pools when BAILOUT `name` (the 5-digit octal code of a core-set, VAC-area or waitlist "
          "exhaustion: 31201/31202/31203, Luminary 099's 01201/01202/01203) was raised; emitted just before that "
          "`alarm` record, at the same tick.  coresets: one (coreset, job_id, job, word, prio, asleep, vac) per "
-         "occupied core set, set 0 first (word the full 15-bit PRIORITY word, prio its PRIO number, asleep a "
-         "bool, vac 1..5 or 0); vacs: one (vac, job_id) per VAC area in use, lowest first"),
+         "occupied core set, set 0 first (word the full 15-bit PRIORITY word as the job is awake: JOBSLP1 "
+         "stores a sleeping job's complemented, which `asleep` (a bool) says; prio its PRIO number; vac "
+         "1..5 or 0); vacs: one (vac, job_id) per VAC area in use, lowest first"),
     Kind("restart", ("groups",), True, "software restart (ENEMA/GOPROG3); groups = active groups rebuilt"),
     Kind("phase", ("group", "phase"), False, "PHASCHNG/FASTCHNG: the group's phase is now `phase`"),
     # --- flight program (written by jobs/ and tasks/) ---------------------------------------------
