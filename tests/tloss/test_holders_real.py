@@ -168,3 +168,19 @@ def test_program_records_give_modreg_at_the_start_and_at_newmodex_66_only(run_12
     assert names[prog[1][3][0]] == "SERVICER"
     startp66 = next(r[0] for r in recs if r[1] == "job_new" and r[2] == "DSPMMJOB")   # NEWMODEX's display job
     assert prog[1][0] <= startp66
+
+
+def test_a_1201_in_p64_names_p64_and_the_five_vac_holders():
+    """apollo11-p64 at a constant 25 % TLOSS runs out of VAC areas in P64 (01201, measured at 12.0 s):
+    the entry names P64 (MODREG 64 from the high-gate state) and lists five VAC holders."""
+    from tloss import runner
+
+    cfg = runner.build_config("apollo11-p64", tloss=25)
+    cfg.update(duration_s=15.0, crew=[])    # the crew's events (62 s on) come after the alarm: cut the run
+    s = runner.run(cfg)
+    a = s["alarms"][0]
+    assert a["code"] == "01201" and a["program"] == "P64"
+    h = a["holders"]
+    assert sorted(v["vac"] for v in h["vacs"]) == [1, 2, 3, 4, 5]
+    vac_of = {c["job_id"]: c["vac"] for c in h["coresets"]}
+    assert all(vac_of[v["job_id"]] == v["vac"] for v in h["vacs"])
