@@ -120,6 +120,15 @@ def add_set_option(parser) -> None:
                              "tloss.profile=[[0,0],[60,40]], padload.TAUHZ=5 (see `tloss scenarios --show NAME`)")
 
 
+def add_phase_option(parser) -> None:
+    """Add ``--phase S`` (the TLOSS onset, [tloss] onset_s) to a sub-command that runs a scenario;
+    `_build_config` passes it on (``args.phase``).  Used by run, sweep, timeline and budget."""
+    parser.add_argument("--phase", metavar="S", type=_seconds,
+                        help="TLOSS onset, s: no TLOSS before it, the scenario's (or --tloss's) from it on "
+                             "(sets [tloss] onset_s; its place in the 2-s READACCS cycle, which starts at "
+                             "every even second, is its phase; default: the scenario's, normally 0)")
+
+
 def _sets(args):
     """The --set pairs as a list of [KEY, value] (None without any)."""
     sets = getattr(args, "sets", None)
@@ -129,6 +138,8 @@ def _sets(args):
 def _build_config(args, tloss=None, seed=None):
     r = _runner()
     kw = {"sets": _sets(args)} if _sets(args) else {}
+    if getattr(args, "phase", None) is not None:
+        kw["onset_s"] = args.phase
     return r.build_config(scenario=args.scenario, program=args.program,
                           tloss=tloss, seed=seed, job_cost_scale=getattr(args, "job_cost_scale", None), **kw)
 
@@ -194,6 +205,9 @@ def tloss_words(model) -> str:
     """A TLOSS model in words: 'TLOSS 25 %', 'TLOSS profile 0 -> 60 % (peak 60 %)' ..."""
     if not isinstance(model, dict):
         return "TLOSS ?"
+    if model.get("onset_s"):
+        rest = {k: v for k, v in model.items() if k != "onset_s"}
+        return f"{tloss_words(rest)} from {_g(model['onset_s'])} s (none before)"
     if "percent" in model:
         return f"TLOSS {_g(model['percent'])} %"
     if "profile" in model:
@@ -543,12 +557,18 @@ def _sweep_defaults(args) -> None:
             args.job_cost_scale = prev["job_cost_scale"]
         if not args.sets and isinstance(prev.get("sets"), list):
             args.sets = [tuple(kv) for kv in prev["sets"]]
+        if args.phases is None and isinstance(prev.get("phases"), int):
+            args.phases = prev["phases"]
+        if args.phase is None and isinstance(prev.get("phase_s"), str):
+            args.phase = float(prev["phase_s"])
     for k, v in SWEEP_DEFAULTS.items():
         if getattr(args, k) is None:
             setattr(args, k, v)
 
 
 def cmd_sweep(args) -> int:
+    from decimal import Decimal
+
     from . import plot, sweep
     from .grid import parse_grid
     from .progress import RichProgress
@@ -574,7 +594,8 @@ def cmd_sweep(args) -> int:
         _check_dir(t)
     spec = sweep.Spec(scenario=args.scenario, program=args.program, grid=grid, seeds=args.seeds,
                       job_cost_scale=args.job_cost_scale,
-                      sweep_seed=args.seed, sets=_sets(args))
+                      sweep_seed=args.seed, sets=_sets(args), phases=args.phases,
+                      phase_s=None if args.phase is None else Decimal(repr(args.phase)))
     plan = sweep.make_plan(spec)
     own = _scenario_tloss(args.scenario, spec.sets)
     if own is not None:
@@ -587,7 +608,8 @@ def cmd_sweep(args) -> int:
     if args.scheduler and args.executor != "dask":
         raise InputError("--scheduler needs --executor dask")
     def announce(todo, done, workers):
-        print(f"tloss sweep: {len(plan.runs)} runs ({len(grid)} TLOSS levels x {args.seeds} seeds), "
+        per = f" x {args.phases} phases" if args.phases else ""
+        print(f"tloss sweep: {len(plan.runs)} runs ({len(grid)} TLOSS levels{per} x {args.seeds} seeds), "
               f"{done} already done, {todo} to run on {args.executor} x {workers}, into {out}",
               file=sys.stderr)
 
@@ -601,7 +623,7 @@ def cmd_sweep(args) -> int:
         return 130
     first = plan.runs[0]
     title = (f"regime table: {first.get('scenario') or args.scenario} / {first.get('program') or args.program}, "
-             f"{len(plan.runs)} runs ({args.seeds} per level), config {plan.config_hash[:19]}")
+             f"{len(plan.runs)} runs ({len(plan.runs) // len(grid)} per level), config {plan.config_hash[:19]}")
     if args.json:
         _out(_dump(res.regime) + "\n")
     else:
@@ -646,8 +668,8 @@ def cmd_timeline(args) -> int:
     if args.output and args.output != "-":
         _check_dir(args.output)
     if args.input:
-        if any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed")) or getattr(args, "sets", None):
-            raise InputError("--input renders a recorded trace: drop --scenario/--program/--tloss/--seed/--set")
+        if any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed", "phase")) or getattr(args, "sets", None):
+            raise InputError("--input renders a recorded trace: drop --scenario/--program/--tloss/--seed/--set/--phase")
         records = read_trace_file(args.input)
         meta = {"trace": "stdin" if args.input == "-" else os.path.basename(args.input)}
         tloss = _recorded_tloss(args.input)
@@ -686,9 +708,9 @@ def cmd_budget(args) -> int:
     from .grid import fmt, parse_grid
 
     if args.input:
-        if (any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed", "job_cost_scale"))
+        if (any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed", "job_cost_scale", "phase"))
                 or getattr(args, "sets", None)):
-            raise InputError("--input budgets a recorded trace: drop --scenario/--program/--tloss/--seed/--set")
+            raise InputError("--input budgets a recorded trace: drop --scenario/--program/--tloss/--seed/--set/--phase")
     if args.plot:
         budget.check_plot_target(args.plot)      # refuse a bad --plot before running anything
     budgets = []
@@ -789,6 +811,7 @@ def _add_run(sub) -> None:
                               "The seed changes only the landing-radar noise.")
     _scenario_args(r)
     add_set_option(r)
+    add_phase_option(r)
     r.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
     r.add_argument("--trace", metavar="FILE",
                    help="also write the detailed event trace to FILE (- is stdout; the summary then goes "
@@ -811,7 +834,9 @@ def _add_sweep(sub) -> None:
                               "--scheduler tcp://HOST:8786 uses a running one)\n"
                               "  tloss sweep --tloss 0:30:5 --plot regime          (also writes regime.png and "
                               "regime.svg here)\n"
-                              "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=60 --tloss 0:40:10\n\n"
+                              "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=60 --tloss 0:40:10\n"
+                              "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=30 --tloss 20,40 "
+                              "--phases 4   (TLOSS onsets at 0, 0.5, 1, 1.5 s)\n\n"
                               "A sweep replaces the scenario's TLOSS model by each constant of --tloss (a note\n"
                               "says so when the scenario has a profile, sources or bursts).")
     _scenario_args(s, tloss_help=None)
@@ -821,6 +846,10 @@ def _add_sweep(sub) -> None:
                         "(default 0:60:1)")
     s.add_argument("--seeds", metavar="N", type=_pos_int,
                    help="seeds (replicates) per TLOSS level (default 1)")
+    add_phase_option(s)
+    s.add_argument("--phases", metavar="N", type=_pos_int,
+                   help="TLOSS onsets per level, evenly spaced across the 2-s guidance cycle: onset k is "
+                        "--phase + k x 2 s / N, to the nearest tick (default: one, the scenario's)")
     s.add_argument("--seed", metavar="N", type=_int,
                    help="the sweep seed from which every run's seed is derived (default 0)")
     s.add_argument("--jobs", metavar="N", type=_pos_int, help="worker processes (default: CPU count)")
@@ -856,6 +885,7 @@ def _add_timeline(sub) -> None:
                               "higher start (--set initial.h_m=...).")
     _scenario_args(t)
     add_set_option(t)
+    add_phase_option(t)
     t.add_argument("--from", dest="t_from", metavar="S", type=_seconds, help="start of the interval (s)")
     t.add_argument("--to", dest="t_to", metavar="S", type=_seconds, help="end of the interval (s)")
     t.add_argument("--format", choices=("text", "perfetto", "vcd", "csv", "html"),
@@ -884,6 +914,7 @@ def _add_budget(sub) -> None:
                               "  tloss run --tloss 20 --trace t.jsonl && tloss budget --input t.jsonl")
     _scenario_args(b, tloss_help=None)
     add_set_option(b)
+    add_phase_option(b)
     b.add_argument("--tloss", metavar="LIST",
                    help="TLOSS levels in percent, as for sweep: start:stop:step (stop included) or a comma "
                         "list (default: the scenario's own TLOSS)")

@@ -6,7 +6,8 @@ API (stable; the sweep, timeline and check commands build on it):
   a validated, JSON-serialisable run configuration (raises ``tloss.errors.InputError``).
   ``sets`` are `--set KEY=VALUE` pairs applied to the raw scenario first (tloss.scenario.apply_sets);
   ``tloss`` is a constant percentage that replaces the scenario's TLOSS model; overrides may set
-  ``duration_s``, ``job_cost_scale``, ``lrbypass``, ``tloss_model`` (a [tloss] table), ``padload``
+  ``duration_s``, ``job_cost_scale``, ``lrbypass``, ``tloss_model`` (a [tloss] table), ``onset_s`` (the
+  TLOSS onset, s: [tloss] onset_s, which a ``tloss`` constant keeps), ``padload``
   or ``p64`` (a dict of [p64] keys, e.g. ``{"config": "A"}``: updates or adds the scenario's [p64]).
 - ``run(config, trace=None) -> dict``: runs one descent and returns the summary dict
   (fields: program, scenario, tloss_percent, seed, sim_end_s, p66{servicer_passes, omissions,
@@ -93,8 +94,12 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, 
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise InputError(f"--seed must be a non-negative integer, not {seed!r}")
         sc["seed"] = seed
-    if tloss is not None:
+    if tloss is not None:                        # a constant in place of the model; the onset stays
+        own = raw.get("tloss")
         raw["tloss"] = {"percent": _pct(tloss)}
+        if isinstance(own, dict) and "onset_s" in own:
+            raw["tloss"]["onset_s"] = own["onset_s"]
+    onset = overrides.pop("onset_s", None)
     for k, v in overrides.items():
         if v is None:
             continue
@@ -104,12 +109,17 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, 
             raw.setdefault("options", {})[k] = v
         elif k == "tloss_model":
             raw["tloss"] = v
+
         elif k == "padload":
             raw.setdefault("padload", {}).update(v)
         elif k == "p64":                          # [p64] keys (config, fix, ...), validated as the table
             raw.setdefault("p64", {}).update(v)
         else:
             raise InputError(f"unknown override {k!r}")
+    if onset is not None:                         # [tloss] onset_s (--phase), after any model override
+        t = raw.get("tloss")
+        raw["tloss"] = dict(t) if isinstance(t, dict) and t else {"percent": 0.0}
+        raw["tloss"]["onset_s"] = onset
     prog = sc.get("program", revisions.DEFAULT)
     pad_names = load_pad(prog).names() if prog in program_names() else []
     cfg = validate(raw, program_names(), set(pad_names))

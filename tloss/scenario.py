@@ -32,6 +32,7 @@ Format (every table optional except [scenario]):
     profile = [[0.0, 0.0], [120.0, 60.0]]   #   piecewise linear: [time_s, percent] ...
     sources = [{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]  # counter inputs, 1 MCT per count
     bursts = { mct = 128, period_ms = 10.0, phase_ms = 0.0 }   # discrete blocks
+    onset_s = 0.5                 # optional: the TLOSS starts at 0.5 s, none before (tloss.models)
 
     [[crew]]                      # the crew's script, in time order
     t_s = 20.0
@@ -59,7 +60,7 @@ import tomllib
 from pathlib import Path
 
 import revisions
-from executive.clock import TICKS_PER_MCT, TICKS_PER_MS, TICKS_PER_SECOND
+from executive.clock import TICKS_PER_MCT, TICKS_PER_MS, TICKS_PER_SECOND, ms_to_ticks, seconds_to_ticks
 
 from .errors import InputError
 
@@ -267,14 +268,38 @@ def _p64(t) -> dict:
     return o
 
 
+MAX_ONSET_S = 3600.0
+"""The latest TLOSS onset (``[tloss] onset_s``): the longest scenario (``duration_s`` <= 3600)."""
+
+
 def _tloss(t, duration_s: float) -> dict:
     if not isinstance(t, dict):
         raise InputError("[tloss] must be a table")
-    _keys(t, {"percent", "profile", "sources", "bursts"}, "tloss")
+    _keys(t, {"percent", "profile", "sources", "bursts", "onset_s"}, "tloss")
     given = [k for k in ("percent", "profile", "sources", "bursts") if k in t]
     if len(given) != 1:
         raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts")
-    k = given[0]
+    out = _tloss_model(t, given[0])
+    if "onset_s" in t:
+        out["onset_s"] = _onset(t["onset_s"], out)
+    return out
+
+
+def _onset(v, model: dict) -> float:
+    """[tloss] onset_s: the TLOSS starts at this time, s (none before it; tloss.models says what it
+    means for each model).  An onset after the end of the run is allowed: nothing is stolen then."""
+    onset = _num(v, "tloss.onset_s", 0, MAX_ONSET_S)
+    if "bursts" in model and onset:
+        b = model["bursts"]
+        period = ms_to_ticks(b["period_ms"])
+        if seconds_to_ticks(onset) + ms_to_ticks(b["phase_ms"]) % period >= period:
+            raise InputError(f"tloss.onset_s = {onset:g} s with bursts: the first block (onset + phase_ms) must "
+                             f"come within the first period ({b['period_ms']:g} ms); use a constant, profile "
+                             "or sources for a later onset")
+    return onset
+
+
+def _tloss_model(t: dict, k: str) -> dict:
     v = t[k]
     if k == "percent":
         return {"percent": _num(v, "tloss.percent", 0, 100, hi_open=True)}
@@ -360,8 +385,8 @@ def apply_sets(raw: dict, sets) -> dict:
             continue
         if parts[0] == "tloss" and len(parts) >= 2 and parts[1] in _TLOSS_MODELS:
             t = out.get("tloss")
-            if not isinstance(t, dict) or parts[1] not in t:
-                out["tloss"] = {}
+            if not isinstance(t, dict) or parts[1] not in t:      # the onset is not a model: it stays
+                out["tloss"] = {"onset_s": t["onset_s"]} if isinstance(t, dict) and "onset_s" in t else {}
         node = out
         for i, p in enumerate(parts[:-1]):
             nxt = node.get(p)
@@ -408,6 +433,7 @@ FIELDS = {
         ("profile", "[[0.0, 0.0], [120.0, 60.0]]", "piecewise linear: [time_s, percent] points"),
         ("sources", "[{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]", "counter inputs, 1 MCT per count"),
         ("bursts", "{ mct = 128, period_ms = 10.0, phase_ms = 0.0 }", "discrete blocks of stolen time"),
+        ("onset_s", "0.0", "the TLOSS starts at this time, s (none before; its place in the 2-s cycle is its phase)"),
     ],
     "p64": [
         ("config", '"B"', "Memo 194 configuration A | B | C"),

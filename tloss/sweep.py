@@ -22,6 +22,13 @@ Process workers start with forkserver (no fork of a threaded parent): a script t
 ``run_sweep`` with the process executor needs the usual ``if __name__ == "__main__":`` guard
 (the ``tloss`` console script and ``python -m tloss.cli`` have it).
 
+Phases (``--phases N``, issue 14): each TLOSS level runs at N onsets evenly spaced across the 2-s
+guidance cycle (READACCS to READACCS, READACCS at every even second): onset k of N (k = 0 .. N-1) is
+the tick ``B + round(k x 2,048,000 / N)``, B the tick of ``--phase`` (default 0), written as the exact
+decimal number of seconds it is (a tick is 1/1,024,000 s, a finite decimal).  ``phases`` and ``phase_s``
+are sweep parameters (in the config hash; a sweep without them hashes as before) and every run's
+``onset_s`` is in the manifest and in the results (column ``onset_s``).
+
 Seeds: replicate r of a sweep with sweep seed S runs with seed
 ``int.from_bytes(sha256(b"lgc-tloss/seed/S/r")[:4], "big")`` at every TLOSS level (common
 random numbers across levels, which keeps the TLOSS curves free of seed noise).
@@ -41,11 +48,23 @@ from dataclasses import dataclass, field
 from decimal import Decimal
 from importlib.metadata import PackageNotFoundError, version
 
+from executive.clock import TICKS_PER_SECOND, seconds_to_ticks
+from executive.invariants import READACCS_PERIOD
+
 from . import regime as regime_mod
 from . import results
 from .atomic import write_text
 from .errors import InputError
 from .grid import fmt
+
+CYCLE_TICKS = READACCS_PERIOD   # the 2-s guidance cycle, READACCS to READACCS
+MAX_PHASES = 1000
+
+
+def ticks_seconds(ticks: int) -> Decimal:
+    """A tick count as the exact decimal number of seconds it is (1 tick = 1/1,024,000 s)."""
+    return Decimal(ticks) / Decimal(TICKS_PER_SECOND)
+
 
 FORMAT = "lgc-tloss-sweep/1"
 DEFAULT_RUNNER = "tloss.runner:run"
@@ -110,6 +129,16 @@ class Spec:
     sweep_seed: int = 0
     job_cost_scale: float | None = None      # None: the scenario's own
     sets: list | None = None                 # [[KEY, value], ...] of --set (tloss.scenario.apply_sets)
+    phases: int | None = None                # onsets per level, evenly spaced over the 2-s cycle
+    phase_s: Decimal | None = None           # the first onset, s (--phase); None: the scenario's
+
+    def onsets(self) -> list[str | None]:
+        """The onsets of every level, as exact decimal seconds ([None]: the scenario's own)."""
+        if self.phases is None:
+            return [None] if self.phase_s is None else [fmt(ticks_seconds(seconds_to_ticks(float(self.phase_s))))]
+        base = seconds_to_ticks(float(self.phase_s or 0))
+        n = self.phases
+        return [fmt(ticks_seconds(base + (2 * k * CYCLE_TICKS + n) // (2 * n))) for k in range(n)]
 
     def params(self) -> dict:
         p = {"scenario": self.scenario, "program": self.program,
@@ -119,6 +148,10 @@ class Spec:
             p["job_cost_scale"] = self.job_cost_scale
         if self.sets:
             p["sets"] = [[k, v] for k, v in self.sets]
+        if self.phases is not None:
+            p["phases"] = self.phases
+        if self.phase_s is not None:
+            p["phase_s"] = fmt(self.phase_s)
         return p
 
 
@@ -136,31 +169,39 @@ def make_plan(spec: Spec, build_config=None) -> Plan:
         raise InputError("--seeds must be at least 1")
     if not spec.grid:
         raise InputError("--tloss: empty TLOSS grid")
+    if spec.phases is not None and not 1 <= spec.phases <= MAX_PHASES:
+        raise InputError(f"--phases must be 1..{MAX_PHASES}, not {spec.phases}")
     if build_config is None:
         from .runner import build_config
     runs, configs, parts = [], {}, []
-    for t in spec.grid:
-        for r in range(spec.seeds):
-            seed = derive_seed(spec.sweep_seed, r)
-            extra = {} if spec.job_cost_scale is None else {"job_cost_scale": spec.job_cost_scale}
-            if spec.sets:
-                extra["sets"] = [[k, v] for k, v in spec.sets]
-            cfg = build_config(scenario=spec.scenario, program=spec.program, tloss=float(t), seed=seed, **extra)
-            try:
-                c = canonical(cfg)
-            except (TypeError, ValueError) as e:
-                raise InputError(f"run configuration is not JSON-serialisable: {e}") from None
-            rid = hashlib.sha256(c.encode()).hexdigest()[:16]
-            if rid in configs:
-                raise InputError(f"two grid points give the same run configuration (TLOSS {fmt(t)} %)")
-            configs[rid] = cfg
-            parts.append(c)
-            def name(key):
-                v = cfg.get(key) if isinstance(cfg, dict) else None
-                return v if isinstance(v, str) else None
+    onsets = spec.onsets()
+    for t, onset, r in ((t, o, r) for t in spec.grid for o in onsets for r in range(spec.seeds)):
+        seed = derive_seed(spec.sweep_seed, r)
+        extra = {} if spec.job_cost_scale is None else {"job_cost_scale": spec.job_cost_scale}
+        if spec.sets:
+            extra["sets"] = [[k, v] for k, v in spec.sets]
+        if onset is not None:
+            extra["onset_s"] = float(onset)
+        cfg = build_config(scenario=spec.scenario, program=spec.program, tloss=float(t), seed=seed, **extra)
+        try:
+            c = canonical(cfg)
+        except (TypeError, ValueError) as e:
+            raise InputError(f"run configuration is not JSON-serialisable: {e}") from None
+        rid = hashlib.sha256(c.encode()).hexdigest()[:16]
+        if rid in configs:
+            at = "" if onset is None else f", onset {onset} s"
+            raise InputError(f"two grid points give the same run configuration (TLOSS {fmt(t)} %{at})")
+        configs[rid] = cfg
+        parts.append(c)
+        def name(key):
+            v = cfg.get(key) if isinstance(cfg, dict) else None
+            return v if isinstance(v, str) else None
 
-            runs.append({"run_id": rid, "tloss_percent": fmt(t), "replicate": r, "seed": seed,
-                         "program": name("program"), "scenario": name("scenario")})
+        run = {"run_id": rid, "tloss_percent": fmt(t), "replicate": r, "seed": seed,
+               "program": name("program"), "scenario": name("scenario")}
+        if onset is not None:
+            run["onset_s"] = onset
+        runs.append(run)
     h = hashlib.sha256()
     h.update(canonical({"format": FORMAT, "sweep": spec.params(), "model_data": fingerprint("data")}).encode())
     for c in parts:
@@ -511,7 +552,8 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, runn
     manifest = {
         "format": FORMAT, "config_hash": plan.config_hash, "sweep": plan.spec.params(),
         "seed_rule": "int.from_bytes(sha256(b'lgc-tloss/seed/<sweep_seed>/<replicate>')[:4], 'big')",
-        "runs": [{k: r[k] for k in ("run_id", "tloss_percent", "replicate", "seed")} for r in plan.runs],
+        "runs": [{k: r[k] for k in ("run_id", "tloss_percent", "onset_s", "replicate", "seed") if k in r}
+                 for r in plan.runs],
         "versions": _versions(), "status": "running",
         "model_data_hash": fingerprint("data"), "model_code_hash": fingerprint("code"),
         "files": {"journal": JOURNAL, "parquet": "results.parquet", "csv": "results.csv",
@@ -559,7 +601,11 @@ def finish(plan, out_dir, entries, manifest, *, ran, skipped, wall, executor, jo
     for e in entries:
         last[e["run_id"]] = e
     rows = [results.make_row(r, last.get(r["run_id"])) for r in plan.runs]
+    for row, r in zip(rows, plan.runs):
+        if "onset_s" in r:
+            row["onset_s"] = float(r["onset_s"])
     order = sorted(range(len(rows)), key=lambda i: (Decimal(plan.runs[i]["tloss_percent"]),
+                                                    Decimal(plan.runs[i].get("onset_s") or 0),
                                                     plan.runs[i]["replicate"]))
     rows = [rows[i] for i in order]
     results.write_parquet(os.path.join(out_dir, "results.parquet"), rows)
