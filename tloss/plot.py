@@ -55,7 +55,9 @@ def plot_series(reg: dict, rows=None) -> dict:
     None where no P66 pass ran), ``seeds`` ([(x, rate)] of every run), ``no_pass`` (the levels where
     no P66 pass ran), ``bars`` {key: {"x", "mean", "lo", "hi"}} for 01466, other alarms and restarts
     per run (each series shifted by a third of a bar slot, so no two coincide) and ``outcomes``
-    {soft, entry, hard, none: share of runs per level}."""
+    {soft, entry, hard, none: share of runs per level}, ``phases`` (the most onset phases at a level)
+    and ``fractions`` {omission, 01466, restart, lockout: share of runs per level showing it, None
+    where no run succeeded}: with several phases a fourth panel draws them (the spread over phases)."""
     lv = reg["levels"]
     x = [l["tloss_percent"] for l in lv]
     runs = _per_run(rows)
@@ -69,6 +71,9 @@ def plot_series(reg: dict, rows=None) -> dict:
         return (min(vals), max(vals)) if vals else (mean, mean)
 
     out = {"x": x, "step": step, "rate": rate,
+           "phases": max((l.get("phases", 1) for l in lv), default=1),
+           "fractions": {key: [(l.get("fractions") or {}).get(key) for l in lv]
+                         for key in ("omission", "01466", "restart", "lockout")},
            "rate_lo": [spread("rate", i, rate[i])[0] for i in range(len(x))],
            "rate_hi": [spread("rate", i, rate[i])[1] for i in range(len(x))],
            "seeds": [(t, r["rate"]) for t in x for r in runs.get(t, []) if r["rate"] is not None],
@@ -124,13 +129,19 @@ def plot_regime(reg: dict, path, title: str = "", rows=None) -> list[str]:
     rate = [nan if v is None else v for v in ps["rate"]]
 
     with matplotlib.rc_context({"svg.hashsalt": "lgc-tloss", "font.size": 9}):
-        fig, (ax, ax2, ax3) = plt.subplots(3, 1, figsize=(8, 9), dpi=100, sharex=True,
-                                           gridspec_kw={"height_ratios": [3, 2, 1.3]})
+        if ps["phases"] > 1:
+            fig, (ax, axp, ax2, ax3) = plt.subplots(4, 1, figsize=(8, 11.5), dpi=100, sharex=True,
+                                                    gridspec_kw={"height_ratios": [3, 2, 2, 1.3]})
+            _phase_panel(axp, ps, th)
+        else:
+            fig, (ax, ax2, ax3) = plt.subplots(3, 1, figsize=(8, 9), dpi=100, sharex=True,
+                                               gridspec_kw={"height_ratios": [3, 2, 1.3]})
         # (1) omission rate
         if ps["several_seeds"]:
             lo = [nan if v is None else v for v in ps["rate_lo"]]
             hi = [nan if v is None else v for v in ps["rate_hi"]]
-            ax.fill_between(x, lo, hi, color="tab:red", alpha=0.2, lw=0, label="spread over seeds (min..max)")
+            over = "phases and seeds" if ps["phases"] > 1 else "seeds"
+            ax.fill_between(x, lo, hi, color="tab:red", alpha=0.2, lw=0, label=f"spread over {over} (min..max)")
             ax.plot([p[0] for p in ps["seeds"]], [p[1] for p in ps["seeds"]], ".", color="tab:red", ms=2,
                     alpha=0.5, label="one seed")
         ax.plot(x, rate, "o-", color="tab:red", ms=3, label="P66 passes omitted (%), mean over seeds")
@@ -181,6 +192,34 @@ def plot_regime(reg: dict, path, title: str = "", rows=None) -> list[str]:
         finally:
             plt.close(fig)
     return written
+
+
+PHASE_LINES = (("omission", "an omission", "tab:red", "o-"), ("01466", "a 01466", "tab:blue", "s-"),
+               ("restart", "a restart", "tab:purple", "^-"), ("lockout", "lock-out", "black", "x-"))
+
+
+def _phase_panel(ax, ps, th) -> None:
+    """The spread over onset phases: per level, the share of runs (phases x seeds) that show an
+    omission, a 01466, a restart and lock-out; the pooled thresholds (some phase / every phase)
+    as the ends of a bar under each line."""
+    x = ps["x"]
+    nan = float("nan")
+    pooled = th.get("pooled") or {}
+    for k, (key, label, color, style) in enumerate(PHASE_LINES):
+        share = [nan if v is None else 100 * v for v in ps["fractions"][key]]
+        band = pooled.get(key) or {}
+        a, b = band.get("any"), band.get("all")
+        words = ("" if a is None else f": some phase {a:g} %, every phase "
+                 + ("never" if b is None else f"{b:g} %"))
+        ax.plot(x, share, style, color=color, ms=3, lw=1, label=f"{label}{words}")
+        if a is not None:
+            y = -4 - 3 * k
+            ax.plot([a, b if b is not None else x[-1]], [y, y], color=color, lw=2,
+                    ls="-" if b is not None else ":")
+    ax.set_ylabel(f"share of runs (%)\n({ps['phases']} onset phases)")
+    ax.set_ylim(-18, 105)
+    ax.legend(loc="center left", fontsize=7, frameon=False)
+    ax.grid(alpha=0.3)
 
 
 def save_figure(fig, all_targets) -> list[str]:

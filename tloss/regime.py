@@ -12,6 +12,16 @@ Each threshold also has a *sustained* value: the lowest level from which the con
 every higher level of the grid too (None if it does not hold at the top level); for the two
 omission thresholds, levels at which no lateness test was made at all are skipped there.  When the two
 differ the behaviour is not monotonic in TLOSS, and the table says so.
+
+Onset phases (``tloss sweep --phases N``, issue 14): a level holds one run per phase (and seed).
+Per level, ``phases`` is the number of distinct onsets and ``fractions`` the share of the level's
+successful runs (phases x seeds) that show each condition: ``omission`` (at least one P66 pass
+omitted), ``01466`` (at least one alarm 01466), ``restart`` (at least one software restart) and
+``lockout`` (the run made at least one lateness test and every one was an omission).  The *pooled*
+thresholds (``thresholds["pooled"]``) are, for each of the four, ``any``: the lowest level at which
+some run (some phase) shows it, and ``all``: the lowest level at which every successful run (every
+phase) does; a level without a successful run counts for neither.  ``all`` above ``any`` is the band of
+TLOSS over which the outcome depends on where in the 2-s cycle the time loss began.
 """
 from __future__ import annotations
 
@@ -22,6 +32,20 @@ from .results import ALARM_WORDS, touchdown_criteria_text, touchdown_exceeded
 
 def _f(x):
     return None if x is None else float(x)
+
+
+def _locked_out(r: dict) -> bool:
+    passes = int(r.get("p66.servicer_passes") or 0)
+    return passes > 0 and int(r.get("p66.omissions") or 0) >= passes
+
+
+CONDITIONS = {
+    "omission": lambda r: int(r.get("p66.omissions") or 0) > 0,
+    "01466": lambda r: int(r.get("alarm_01466_count") or 0) > 0,
+    "restart": lambda r: int(r.get("restarts") or 0) > 0,
+    "lockout": _locked_out,
+}
+"""What a single run shows, for the per-level fractions and the pooled thresholds."""
 
 
 def levels(rows: list[dict]) -> list[dict]:
@@ -46,6 +70,7 @@ def levels(rows: list[dict]) -> list[dict]:
                            for w in touchdown_exceeded({k: r.get(f"touchdown.{k}")
                                                         for k in ("vz_mps", "vh_mps", "tilt_deg")}))
         vz = [abs(float(r["touchdown.vz_mps"])) for r in ok if r.get("touchdown.vz_mps") is not None]
+        shows = {key: sum(1 for r in ok if test(r)) for key, test in CONDITIONS.items()}
         out.append({
             "tloss_percent": t,
             "runs": len(rs),
@@ -61,6 +86,10 @@ def levels(rows: list[dict]) -> list[dict]:
             "touchdown": dict(sorted(outcomes.items())),
             "touchdown_exceeded": dict(sorted(exceeded.items())),
             "max_abs_vz_mps": max(vz) if vz else None,
+            "phases": len({r.get("onset_s") for r in rs}),
+            "runs_with_restart": shows["restart"],
+            "runs_locked_out": shows["lockout"],
+            "fractions": {key: (n / len(ok) if ok else None) for key, n in shows.items()},
             "lockout": bool(ok) and passes > 0 and all(
                 int(r.get("p66.servicer_passes") or 0) > 0
                 and int(r.get("p66.omissions") or 0) >= int(r.get("p66.servicer_passes") or 0)
@@ -87,11 +116,23 @@ def _thresh(lv: list[dict], pred, needs_tests: bool) -> dict:
     return {"first": first, "sustained": sustained}
 
 
+def pooled(lv: list[dict]) -> dict:
+    """Per condition, the lowest level at which some run shows it (``any``) and at which every
+    successful run does (``all``); None where no level of the grid does."""
+    out = {}
+    for key in CONDITIONS:
+        fr = [(l["tloss_percent"], l["fractions"][key]) for l in lv if l["fractions"][key] is not None]
+        out[key] = {"any": next((t for t, f in fr if f > 0), None),
+                    "all": next((t for t, f in fr if f == 1), None)}
+    return out
+
+
 def thresholds(lv: list[dict]) -> dict:
     return {
         "first_omission": _thresh(lv, lambda l: l["omissions"] > 0, True),
         "first_01466": _thresh(lv, lambda l: l["alarm_01466"] > 0, False),
         "lockout": _thresh(lv, lambda l: l["lockout"], True),
+        "pooled": pooled(lv),
     }
 
 
@@ -163,6 +204,9 @@ def render(reg: dict, title: str = "") -> str:
     if none:
         lines.append(f"no P66 pass ran at: {_ranges(none, [l['tloss_percent'] for l in lv])} % TLOSS "
                      "(a touchdown there came on the entry thrust, not under P66)")
+    if max((l["phases"] for l in lv), default=1) > 1:
+        lines.append("")
+        lines += phase_table(reg)
     for key, label in LABELS.items():
         t = th[key]
         if t["first"] is None:
@@ -175,6 +219,30 @@ def render(reg: dict, title: str = "") -> str:
             s += f" (intermittent; sustained from {_pct(t['sustained'])} %)"
         lines.append(s)
     return "\n".join(lines) + "\n"
+
+
+POOLED_LABELS = {"omission": "an omission", "01466": "a 01466", "restart": "a restart", "lockout": "lock-out"}
+
+
+def phase_table(reg: dict) -> list[str]:
+    """The per-level share of phases (runs) showing each condition, and the pooled thresholds."""
+    lv, pl = reg["levels"], reg["thresholds"]["pooled"]
+    n = max(l["phases"] for l in lv)
+    hdr = f"{'TLOSS %':>7} {'phases':>6} {'runs':>4}  {'omission':>8} {'01466':>6} {'restart':>7} {'lock-out':>8}"
+    out = [f"share of the runs ({n} TLOSS onset phases over the 2-s cycle, x seeds) showing each:", hdr,
+           "-" * len(hdr)]
+    for l in lv:
+        f = l["fractions"]
+        cells = ["-" if f[k] is None else f"{100 * f[k]:.0f}%" for k in CONDITIONS]
+        out.append(f"{_pct(l['tloss_percent']):>7} {l['phases']:>6} {l['runs']:>4}  {cells[0]:>8} {cells[1]:>6} "
+                   f"{cells[2]:>7} {cells[3]:>8}")
+    out.append("pooled thresholds (lowest level at which some phase / every phase shows it):")
+    for key, label in POOLED_LABELS.items():
+        a, b = pl[key]["any"], pl[key]["all"]
+        some = "never" if a is None else f"{_pct(a)} %"
+        every = "never" if b is None else f"{_pct(b)} %"
+        out.append(f"  {label + ':':<13} some phase {some:<8} every phase {every}")
+    return out
 
 
 def _ranges(vals: list[float], grid: list[float]) -> str:
