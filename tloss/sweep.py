@@ -527,8 +527,29 @@ def config_changes(old_manifest: dict, plan: Plan) -> str:
     return "changed: the runs' configurations (the scenario file, or data it names)"
 
 
-def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, runner, progress,
-                plot_files, announce, warn, t0):
+@dataclass
+class Prepared:
+    """A sweep directory made ready to run: its manifest (not yet written), the journal's entries so
+    far, the runs still to do."""
+    plan: Plan
+    out_dir: str
+    manifest: dict
+    entries: list
+    done: set
+    todo: list
+
+    @property
+    def manifest_path(self) -> str:
+        return os.path.join(self.out_dir, MANIFEST)
+
+    @property
+    def journal_path(self) -> str:
+        return os.path.join(self.out_dir, JOURNAL)
+
+
+def prepare(plan: Plan, out_dir: str, *, resume: bool, warn=None) -> Prepared:
+    """Check `out_dir` for `plan` (a sweep there needs `resume` and the same configuration hash),
+    repair a torn journal line and list the runs still to do.  Writes nothing but the repair."""
     mpath, jpath = os.path.join(out_dir, MANIFEST), os.path.join(out_dir, JOURNAL)
     existing = os.path.exists(mpath) or os.path.exists(jpath)
     if existing and not resume:
@@ -559,14 +580,25 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, runn
         "files": {"journal": JOURNAL, "parquet": "results.parquet", "csv": "results.csv",
                   "regime": "regime.json", "plot": ["regime.png", "regime.svg"]},
     }
+    return Prepared(plan, out_dir, manifest, entries, done, todo)
+
+
+def write_manifest(prep: Prepared) -> None:
+    try:
+        write_text(prep.manifest_path, json.dumps(prep.manifest, indent=1, sort_keys=True) + "\n")
+    except OSError as e:
+        raise InputError(f"cannot write {prep.manifest_path}: {e.strerror or e}") from None
+
+
+def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, runner, progress,
+                plot_files, announce, warn, t0):
+    prep = prepare(plan, out_dir, resume=resume, warn=warn)
+    jpath, manifest, entries, done, todo = prep.journal_path, prep.manifest, prep.entries, prep.done, prep.todo
     ran = failed = 0
     interrupted = False
     engine = Engine(executor if todo else "serial", jobs, scheduler, runner)
     with engine:
-        try:
-            write_text(mpath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
-        except OSError as e:
-            raise InputError(f"cannot write {mpath}: {e.strerror or e}") from None
+        write_manifest(prep)
         workers = engine.workers
         bs = batch or batch_size(len(todo), workers, executor)
         batches = [[(r["run_id"], plan.configs[r["run_id"]]) for r in todo[i:i + bs]]
