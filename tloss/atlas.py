@@ -7,7 +7,8 @@ all of whose runs go through one ``tloss.sweep.Engine`` (a Dask LocalCluster by 
 scheduler with ``scheduler``, or the process pool / serial executor), so the workers stay busy
 across cells.  Default coverage: every revision, the scenarios of ``DEFAULT_SCENARIOS`` that exist
 (a missing one is skipped with a note; one named explicitly must exist), TLOSS 0 to 60 % in steps
-of 0.25 %, 8 onset phases over the 2-s guidance cycle (``tloss.sweep`` Phases): 5 x 4 x 241 x 8 =
+of 0.25 %, 8 onset phases over the first whole 2-s guidance cycle, 2 s to 4 s (``tloss.sweep``
+Phases): 5 x 4 x 241 x 8 =
 38,560 runs when all four scenarios exist.
 
 Files in the output directory:

@@ -940,7 +940,7 @@ def _add_sweep(sub) -> None:
                               "regime.svg here)\n"
                               "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=60 --tloss 0:40:10\n"
                               "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=30 --tloss 20,40 "
-                              "--phases 4   (TLOSS onsets at 0, 0.5, 1, 1.5 s)\n\n"
+                              "--phases 4   (TLOSS onsets at 2, 2.5, 3, 3.5 s)\n\n"
                               "A sweep replaces the scenario's TLOSS model by each constant of --tloss (a note\n"
                               "says so when the scenario has a profile, sources or bursts).")
     _scenario_args(s, tloss_help=None)
@@ -952,8 +952,9 @@ def _add_sweep(sub) -> None:
                    help="seeds (replicates) per TLOSS level (default 1)")
     add_phase_option(s)
     s.add_argument("--phases", metavar="N", type=_pos_int,
-                   help="TLOSS onsets per level, evenly spaced across the 2-s guidance cycle: onset k is "
-                        "--phase + k x 2 s / N, to the nearest tick (default: one, the scenario's)")
+                   help="TLOSS onsets per level, evenly spaced across one 2-s guidance cycle: onset k is "
+                        "B + k x 2 s / N to the nearest tick, B = --phase or the first READACCS (2 s) "
+                        "(default: one, the scenario's)")
     s.add_argument("--seed", metavar="N", type=_int,
                    help="the sweep seed from which every run's seed is derived (default 0)")
     s.add_argument("--jobs", metavar="N", type=_pos_int, help="worker processes (default: CPU count)")
@@ -1070,7 +1071,8 @@ def _add_study_atlas(study_subparsers) -> None:
                    help="highest TLOSS level, %% (default 60)")
     a.add_argument("--step", metavar="PERCENT", type=_decimal, help="TLOSS step, %% (default 0.25)")
     a.add_argument("--phases", metavar="N", type=_pos_int,
-                   help="onset phases per level, evenly spaced across the 2-s guidance cycle (default 8)")
+                   help="onset phases per level, evenly spaced across the first whole 2-s guidance cycle, "
+                        "from the first READACCS at 2 s (default 8)")
     a.add_argument("--seeds", metavar="N", type=_pos_int, help="seeds per level and phase (default 1)")
     a.add_argument("--seed", metavar="N", type=_int, help="the sweep seed (default 0)")
     add_set_option(a)

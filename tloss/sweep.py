@@ -22,10 +22,13 @@ Process workers start with forkserver (no fork of a threaded parent): a script t
 ``run_sweep`` with the process executor needs the usual ``if __name__ == "__main__":`` guard
 (the ``tloss`` console script and ``python -m tloss.cli`` have it).
 
-Phases (``--phases N``, issue 14): each TLOSS level runs at N onsets evenly spaced across the 2-s
-guidance cycle (READACCS to READACCS, READACCS at every even second): onset k of N (k = 0 .. N-1) is
-the tick ``B + round(k x 2,048,000 / N)``, B the tick of ``--phase`` (default 0), written as the exact
-decimal number of seconds it is (a tick is 1/1,024,000 s, a finite decimal).  ``phases`` and ``phase_s``
+Phases (``--phases N``, issue 14): each TLOSS level runs at N onsets evenly spaced across one 2-s
+guidance cycle (READACCS to READACCS; READACCS at every even second from t = 2 s): onset k of N
+(k = 0 .. N-1) is the tick ``B + round(k x 2,048,000 / N)``, B the tick of ``--phase``, by default the
+first READACCS (2 s): the first whole guidance cycle, [2 s, 4 s).  (Onsets in [0, 2 s) would all give the
+same run wherever the work before the first READACCS ends before it: t = 0 is the end of a SERVICER
+pass.)  Each onset is written as the exact decimal number of seconds it is (a tick is 1/1,024,000 s, a
+finite decimal).  ``phases`` and ``phase_s``
 are sweep parameters (in the config hash; a sweep without them hashes as before) and every run's
 ``onset_s`` is in the manifest and in the results (column ``onset_s``).
 
@@ -58,6 +61,7 @@ from .errors import InputError
 from .grid import fmt
 
 CYCLE_TICKS = READACCS_PERIOD   # the 2-s guidance cycle, READACCS to READACCS
+FIRST_READACCS = READACCS_PERIOD   # the first READACCS, one period after t = 0 (tloss.runner)
 MAX_PHASES = 1000
 
 
@@ -130,13 +134,14 @@ class Spec:
     job_cost_scale: float | None = None      # None: the scenario's own
     sets: list | None = None                 # [[KEY, value], ...] of --set (tloss.scenario.apply_sets)
     phases: int | None = None                # onsets per level, evenly spaced over the 2-s cycle
-    phase_s: Decimal | None = None           # the first onset, s (--phase); None: the scenario's
+    phase_s: Decimal | None = None           # the (first) onset, s (--phase); None: the scenario's
+                                             # (with phases: the first READACCS, 2 s)
 
     def onsets(self) -> list[str | None]:
         """The onsets of every level, as exact decimal seconds ([None]: the scenario's own)."""
         if self.phases is None:
             return [None] if self.phase_s is None else [fmt(ticks_seconds(seconds_to_ticks(float(self.phase_s))))]
-        base = seconds_to_ticks(float(self.phase_s or 0))
+        base = FIRST_READACCS if self.phase_s is None else seconds_to_ticks(float(self.phase_s))
         n = self.phases
         return [fmt(ticks_seconds(base + (2 * k * CYCLE_TICKS + n) // (2 * n))) for k in range(n)]
 

@@ -101,7 +101,7 @@ def test_small_atlas_with_the_stand_in_runner(tmp_path, capsys):
 
     t = pq.read_table(os.path.join(out, "atlas.parquet")).to_pylist()
     assert len(t) == 24 and len({r["run_id"] for r in t}) == 24
-    assert sorted({r["onset_s"] for r in t}) == [0.0, 1.0]
+    assert sorted({r["onset_s"] for r in t}) == [2.0, 3.0]
     # resume: nothing left to run; other parameters are refused, naming what changed
     assert main(["study", "atlas", "--out", out, "--resume", "--executor", "serial", "--runner", FAKE]) == 0
     assert "0 runs done, 24 already done" in capsys.readouterr().err

@@ -133,3 +133,17 @@ def test_cli_bad_phase_is_one_line_exit_2(argv, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("tloss: error:")
+
+
+@pytest.mark.slow
+def test_onsets_within_the_first_guidance_cycle_matter_before_it_they_do_not():
+    """Why `--phases` spreads the onsets over [2 s, 4 s), the first READACCS-to-READACCS cycle: at 33 %
+    on hover-lr-bypassed the onset 2 s and 2.25 s give different P66 histories, while 0 s and 1.5 s give
+    the same one (t = 0 ends a SERVICER pass; the work before the first READACCS ends before it
+    either way, so the machine and the LM are in the same state at 2 s)."""
+    def outcome(onset):
+        s = runner.run(_cfg(tloss=33, onset_s=onset))
+        return s["p66"], s["alarms"], s["touchdown"]
+
+    assert outcome(0.0) == outcome(1.5)
+    assert outcome(2.0) != outcome(2.25)

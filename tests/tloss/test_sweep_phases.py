@@ -16,13 +16,15 @@ from tloss.grid import parse_grid
 
 
 def test_onsets_evenly_spaced_to_the_tick():
-    """2 s = 2,048,000 ticks.  N = 4: every 512,000 ticks (0.5 s).  N = 3: round(2,048,000 / 3) =
-    682,667 and round(4,096,000 / 3) = 1,365,333 ticks, i.e. 682,667 / 1,024,000 = 0.6666669921875 s and
-    1.3333330078125 s exactly.  --phase 10 moves them all by 10 s."""
-    assert sweep.Spec(phases=4).onsets() == ["0", "0.5", "1", "1.5"]
-    assert sweep.Spec(phases=3).onsets() == ["0", "0.6666669921875", "1.3333330078125"]
+    """From the first READACCS (2 s = 2,048,000 ticks) over one 2-s cycle.  N = 4: every 512,000 ticks
+    (0.5 s).  N = 3: 2,048,000 + round(2,048,000 / 3) = 2,730,667 and 2,048,000 + round(4,096,000 / 3) =
+    3,413,333 ticks, i.e. 2,730,667 / 1,024,000 = 2.6666669921875 s and 3.3333330078125 s exactly.
+    --phase 10 puts the first at 10 s."""
+    assert sweep.Spec(phases=4).onsets() == ["2", "2.5", "3", "3.5"]
+    assert sweep.Spec(phases=3).onsets() == ["2", "2.6666669921875", "3.3333330078125"]
     assert sweep.Spec(phases=2, phase_s=Decimal("10")).onsets() == ["10", "11"]
-    assert sweep.Spec(phases=8).onsets()[1] == "0.25"
+    assert sweep.Spec(phases=2, phase_s=Decimal("0")).onsets() == ["0", "1"]
+    assert sweep.Spec(phases=8).onsets()[1] == "2.25"
     assert sweep.Spec().onsets() == [None]
     assert sweep.Spec(phase_s=Decimal("0.75")).onsets() == ["0.75"]
 
@@ -35,8 +37,8 @@ def _plan(**kw):
 def test_plan_runs_every_phase_of_every_level():
     p = _plan(phases=4, seeds=2)
     assert len(p.runs) == 3 * 4 * 2
-    assert [r["onset_s"] for r in p.runs[:8:2]] == ["0", "0.5", "1", "1.5"]
-    assert {p.configs[r["run_id"]]["onset_s"] for r in p.runs} == {0.0, 0.5, 1.0, 1.5}
+    assert [r["onset_s"] for r in p.runs[:8:2]] == ["2", "2.5", "3", "3.5"]
+    assert {p.configs[r["run_id"]]["onset_s"] for r in p.runs} == {2.0, 2.5, 3.0, 3.5}
     assert p.spec.params()["phases"] == 4 and "phases" not in _plan().spec.params()
 
 
@@ -64,14 +66,14 @@ def test_phase_sweep_resumes_and_refuses_other_phases(tmp_path):
     open(jpath, "w").write("".join(lines[:-5]))
     again = sweep.run_sweep(_plan(phases=4), out, executor="serial", runner="fake_runner:run", resume=True)
     assert (again.ran, again.skipped) == (5, 7)
-    assert [r["onset_s"] for r in again.rows[:4]] == [0.0, 0.5, 1.0, 1.5]
+    assert [r["onset_s"] for r in again.rows[:4]] == [2.0, 2.5, 3.0, 3.5]
     assert [r["tloss_percent"] for r in again.rows[::4]] == [0.0, 20.0, 40.0]
     ids = [json.loads(x)["run_id"] for x in open(jpath)]
     assert sorted(ids) == sorted(r["run_id"] for r in p.runs)          # each run once
     with pytest.raises(InputError, match="phases 4 -> 8"):
         sweep.run_sweep(_plan(phases=8), out, executor="serial", runner="fake_runner:run", resume=True)
     manifest = json.load(open(os.path.join(out, sweep.MANIFEST)))
-    assert manifest["sweep"]["phases"] == 4 and manifest["runs"][1]["onset_s"] == "0.5"
+    assert manifest["sweep"]["phases"] == 4 and manifest["runs"][1]["onset_s"] == "2.5"
 
 
 @pytest.mark.slow
