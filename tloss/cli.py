@@ -1038,7 +1038,10 @@ def _add_study(sub) -> None:
     st = sub.add_parser("study", help="studies at scale: many sweeps as one resumable command",
                         formatter_class=Formatter,
                         description="Studies at scale, each many sweeps run as one resumable command.",
-                        epilog="examples:\n  tloss study atlas --help")
+                        epilog="examples:\n"
+                               "  tloss study atlas --revisions LM131R1 --scenarios hover-lr-bypassed --max-tloss 40 "
+                               "--step 20 --phases 2 --set scenario.duration_s=10 --jobs 2 --out atlas1\n\n"
+                               "`tloss study atlas --help` says more.")
     studies = st.add_subparsers(dest="study", metavar="STUDY", parser_class=Parser)
     studies.required = True
     _add_study_atlas(studies)
