@@ -108,7 +108,8 @@ def plot_series(reg: dict, rows=None) -> dict:
 def plot_regime(reg: dict, path, title: str = "", rows=None) -> list[str]:
     """Draw once, save to `path` (a name or a list of names; see ``targets``).
 
-    Three panels against TLOSS: (1) the P66 omission rate, the mean over seeds with the spread
+    Three panels against TLOSS (four with several onset phases: the second is then ``_phase_panel``,
+    the share of phases showing each condition): (1) the P66 omission rate, the mean over seeds with the spread
     (min..max over seeds) shaded and each seed's rate as a dot; levels where no P66 pass ran are
     marked (a grey band and a cross), not left out; the thresholds as vertical lines; (2) alarm 01466,
     other alarms and restarts per run as side-by-side bars (never on top of one another), with the
@@ -143,8 +144,9 @@ def plot_regime(reg: dict, path, title: str = "", rows=None) -> list[str]:
             over = "phases and seeds" if ps["phases"] > 1 else "seeds"
             ax.fill_between(x, lo, hi, color="tab:red", alpha=0.2, lw=0, label=f"spread over {over} (min..max)")
             ax.plot([p[0] for p in ps["seeds"]], [p[1] for p in ps["seeds"]], ".", color="tab:red", ms=2,
-                    alpha=0.5, label="one seed")
-        ax.plot(x, rate, "o-", color="tab:red", ms=3, label="P66 passes omitted (%), mean over seeds")
+                    alpha=0.5, label="one run (a phase and seed)" if ps["phases"] > 1 else "one seed")
+        ax.plot(x, rate, "o-", color="tab:red", ms=3, label="P66 passes omitted (%), pooled over "
+                + ("phases and seeds" if ps["phases"] > 1 else "seeds"))
         for t in no_pass:
             ax.axvspan(t - step / 2, t + step / 2, color="grey", alpha=0.15, lw=0)
         if no_pass:
