@@ -341,7 +341,8 @@ def _finish(plan, out_dir, preps, manifest, *, ran, skipped, wall, executor, wor
     results.write_parquet(os.path.join(out_dir, "atlas.parquet"), all_rows)
     write_text(os.path.join(out_dir, "summary.json"), json.dumps(summary, indent=1, sort_keys=True) + "\n")
     write_text(os.path.join(out_dir, "summary.txt"), summary_table(summary, plan))
-    plot_summary(summary, [os.path.join(out_dir, "atlas.png"), os.path.join(out_dir, "atlas.svg")])
+    plot_summary(summary, [os.path.join(out_dir, "atlas.png"), os.path.join(out_dir, "atlas.svg")],
+                 top=float(plan.spec.max_tloss))
     n = sum(s["runs"] for s in summary)
     n_ok = sum(s["ok"] for s in summary)
     manifest = dict(manifest)
@@ -388,7 +389,7 @@ def summary_table(summary: list[dict], plan: AtlasPlan | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plot_summary(summary: list[dict], paths: list[str]) -> list[str]:
+def plot_summary(summary: list[dict], paths: list[str], top: float | None = None) -> list[str]:
     """atlas.png: one row per cell; for each condition a bar from the lowest TLOSS at which some
     phase shows it to the lowest at which every phase does (dotted to the grid's top when never all)."""
     import matplotlib
@@ -399,7 +400,8 @@ def plot_summary(summary: list[dict], paths: list[str]) -> list[str]:
     from .plot import save_figure, targets
 
     colors = {"omission": "tab:red", "01466": "tab:blue", "restart": "tab:purple", "lockout": "black"}
-    top = max([v for s in summary for b in s["pooled"].values() for v in b.values() if v is not None] or [1.0])
+    if top is None:
+        top = max([v for s in summary for b in s["pooled"].values() for v in b.values() if v is not None] or [1.0])
     with matplotlib.rc_context({"svg.hashsalt": "lgc-tloss", "font.size": 8}):
         fig, ax = plt.subplots(figsize=(8, 1.2 + 0.45 * len(summary)), dpi=100)
         for i, s in enumerate(summary):
@@ -413,7 +415,8 @@ def plot_summary(summary: list[dict], paths: list[str]) -> list[str]:
                         ls="-" if b.get("all") is not None else ":", label=label)
                 ax.plot([b["any"]], [y], "|", color=colors[key], ms=8)
         ax.set_yticks(range(len(summary)), [f"{s['revision']} / {s['scenario']}" for s in summary])
-        ax.invert_yaxis()
+        ax.set_ylim(len(summary) - 0.5, -0.5)
+        ax.set_xlim(0, top)
         ax.set_xlabel("TLOSS (% of processor time stolen): from some onset phase to every onset phase")
         handles, labels = ax.get_legend_handles_labels()
         seen = {}
