@@ -269,10 +269,10 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, prog
     interrupted = False
     engine = sweep.Engine(executor if todo else "serial", jobs, scheduler, plan.runner)
     with engine:
+        write_text(apath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")     # first: resumable from here
         for c, p in zip(plan.cells, preps):
             os.makedirs(os.path.join(out_dir, c.dir), exist_ok=True)
             sweep.write_manifest(p)
-        write_text(apath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
         workers = engine.workers
         bs = batch or sweep.batch_size(todo, workers, executor)
         if announce:

@@ -147,3 +147,22 @@ def test_onsets_within_the_first_guidance_cycle_matter_before_it_they_do_not():
 
     assert outcome(0.0) == outcome(1.5)
     assert outcome(2.0) != outcome(2.25)
+
+
+@pytest.mark.parametrize("model", [{"percent": 30.0}, {"profile": [[0.0, 10.0], [3.0, 40.0]]},
+                                   {"sources": [{"rate": 20000.0, "start_s": 0.5, "stop_s": None}]},
+                                   {"bursts": {"mct": 100, "period_ms": 10.0, "phase_ms": 3.0}}])
+def test_delayed_models_pass_the_invariants_and_rebuild_from_the_header(model):
+    """Every delayed model is one the trace header describes (tloss.recording) and the checker
+    rebuilds exactly (tloss.check): the run's stolen-time account checks clean."""
+    from tloss.check import tloss_from_description
+    from tloss.recording import checker_section, run_checked
+
+    onset = 0.004 if "bursts" in model else 2.5
+    cfg = _cfg(tloss_model=model, onset_s=onset, sets=[["scenario.duration_s", 4.0]])
+    desc = checker_section(cfg)["tloss"]
+    rebuilt, built = tloss_from_description(desc), tloss_model(cfg["tloss"])
+    assert [rebuilt.P(t) for t in range(0, 4_096_000, 99_991)] == [built.P(t) for t in range(0, 4_096_000, 99_991)]
+    summary, violations = run_checked(cfg)
+    assert violations == []
+    assert summary["tloss_model"]["onset_s"] == onset
