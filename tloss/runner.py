@@ -36,14 +36,15 @@ from guidance.initial import attitude_hold, flight_state
 from guidance.p64 import COUNTEM
 from guidance.padload import load_pad
 from guidance.plant.lm import LM
-from jobs.p64 import high_gate
+from jobs.p64 import NotModelled, high_gate
 from jobs.program import FlightProgram, program_names
+from tasks.crew import press_keys
 from tasks.phases import phase_5_4
 
 from .models import tloss_model, tloss_percent_label
 from .errors import InputError
 from .metrics import summarize
-from .scenario import apply_sets, builtin_names, resolve, validate
+from .scenario import DEFAULT_ATTITUDE, apply_sets, builtin_names, resolve, validate
 
 __all__ = ["build_config", "run", "Run", "scenarios", "programs"]
 
@@ -105,7 +106,7 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, 
             continue
         if k == "duration_s":
             sc["duration_s"] = v
-        elif k in ("job_cost_scale", "lrbypass", "flundisp"):
+        elif k in ("job_cost_scale", "lrbypass", "flundisp", "radar_interlock"):
             raw.setdefault("options", {})[k] = v
         elif k == "tloss_model":
             raw["tloss"] = v
@@ -125,6 +126,14 @@ def build_config(scenario=None, program=None, tloss=None, seed=None, sets=None, 
     cfg = validate(raw, program_names(), set(pad_names))
     cfg["scenario"] = name
     return cfg
+
+
+def _cdu_offset(c):
+    """The open-loop CDU offset of a validated [disturbance] cdu_offset table (None: none)."""
+    if c is None:
+        return None
+    from guidance.plant.disturbance import CduOffset
+    return CduOffset(c["amplitude_deg"], tuple(c["periods_s"]), c["update_ms"] / 1000.0)
 
 
 def _extra_jobs(m, n, prio):
@@ -166,13 +175,25 @@ class Run:
         opts = cfg["options"]
         self.m = m = Machine(tloss_model(cfg["tloss"]), self.trace, Costs(job_scale=opts["job_cost_scale"]))
         p64m = None
+        attitude = opts.get("attitude", DEFAULT_ATTITUDE)
+        params = {"ATT_MODEL": "rigidbody"} if attitude == "rigidbody" else None
         if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py), the program's data
-            lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"])
+            lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"], params)
         else:
-            lm = LM(dict(cfg["initial"]), None, random.Random(cfg["seed"]))
+            lm = LM(dict(cfg["initial"]), params, random.Random(cfg["seed"]))
         self.lm = lm
         self.e = e = flight_state(pad, lm, p64=None if p64m is None else p64m.st)
-        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"])
+        dist = cfg.get("disturbance") or {}
+        self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"],
+                                     attitude=attitude, dap_deadband_deg=opts.get("dap_deadband_deg"),
+                                     dap_phase="P66" if p64m is None else "P64",
+                                     cdu_offset=_cdu_offset(dist.get("cdu_offset")),
+                                     radar_interlock=opts.get("radar_interlock", False))
+        if "torque" in dist:
+            tq = dist["torque"]
+            lm.set_disturbance(constant_nm=tuple(tq["constant_nm"]), amplitude_nm=tuple(tq["amplitude_nm"]),
+                               period_s=tuple(tq["period_s"]),
+                               phase_rad=tuple(math.radians(x) for x in tq["phase_deg"]))
         fp.p64 = p64m
         m.entries["EXTRAJOB"] = _extrajob
         k = machine_constants()["interrupts"]
@@ -218,6 +239,8 @@ class Run:
                         attitude_hold=crew["attitude_hold"])
         elif a == "extra_jobs":
             _extra_jobs(m, ev["value"], ev["prio"])
+        elif a == "keys":                         # DSKY keys, one KEYRUPT1 each (tasks/crew.py)
+            press_keys(m, fp, ev["value"], ev["interval_s"])
 
     def execute(self) -> dict:
         cfg = self.cfg
@@ -229,7 +252,10 @@ class Run:
         stop = end
         while t < stop:
             t = min(t + step, stop)
-            m.run(t)
+            try:
+                m.run(t)
+            except NotModelled as exc:            # e.g. Luminary 099's P65: one line, as bad input
+                raise InputError(str(exc)) from None
             if fp.touchdown_seen and stop == end:
                 stop = min(end, m.env.now + after)
         fp.vehicle.catch_up()                     # the plant at the run's end (Run.lm for callers)

@@ -24,6 +24,20 @@ Format (every table optional except [scenario]):
     lrbypass = false              # LRBYPASS: no radar reads, radar jobs or R12 processing
     flundisp = false              # FLUNDISP: P66 passes end without a display
     job_cost_scale = 1.0          # multiplies every [jobs] cost (sensitivity)
+    radar_interlock = false       # RADSTALL's two-readers check, BAILOUT 1210/31210 (jobs/radar.py);
+                                  # in every listing, off by default until the speed fixtures move
+    attitude = "rigidbody"        # the rigid-body LM flown by the LM131R1 DAP (tasks/dap.py), default;
+                                  # "approximation": the former attitude tracker and fixed-cost DAP stand-in
+    dap_deadband_deg = 1.0        # DB for the DAP (rigidbody only); default: the program's own (0.3 in P64/P66)
+
+    [disturbance]                 # validation disturbances of the attitude loop (rigidbody only)
+    cdu_offset = { amplitude_deg = 1.5, periods_s = [7.0, 11.0, 13.0], update_ms = 10.0 }
+        # open loop: A sin(2 pi t / T) added per CDU axis (X, Y, Z) to the readings the DAP sees, updated
+        # every update_ms; every CDU count it moves costs one counter cycle (1 MCT) of stolen time, so
+        # [tloss] must then be a constant percent (the validated [tloss] carries it as cdu_offset)
+    torque = { constant_nm = [0.0, 0.0, 0.0], amplitude_nm = [0.0, 200.0, 0.0], period_s = [1.0, 11.0, 1.0],
+               phase_deg = [0.0, 0.0, 0.0] }
+        # closed loop: a body torque c + a sin(2 pi t / T + phase) per axis (P, Q, R) on the rigid body
 
     [padload]                     # overrides, listing names: TAUHZ = 5.0, "2LATE466" = 150 ...
 
@@ -32,6 +46,9 @@ Format (every table optional except [scenario]):
     profile = [[0.0, 0.0], [120.0, 60.0]]   #   piecewise linear: [time_s, percent] ...
     sources = [{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]  # counter inputs, 1 MCT per count
     bursts = { mct = 128, period_ms = 10.0, phase_ms = 0.0 }   # discrete blocks
+    rr_cdu = { start_s = 0.0, stop_s = 150.0, scale = 1.0 }     # Apollo 11's rendezvous-radar CDU fault:
+    #   CDUT and CDUS counting at their maximum rate (machine.toml [counters.rr_cdu], 2 x 6,400 counts/s
+    #   = 15 %) times ``scale`` (0..1; 0.867 gives Eyles's 13 %), from start_s to stop_s (default: the end)
     onset_s = 0.5                 # optional: the TLOSS starts at 0.5 s, none before (tloss.models)
 
     [[crew]]                      # the crew's script, in time order
@@ -44,6 +61,9 @@ Format (every table optional except [scenario]):
     # action = "extra_jobs" value = 8  prio = 0o10   # a burst of extra NOVAC jobs (load study)
     # action = "lpd_click" value = { az = 1, el = -2 }  # LPD redesignation clicks (P64, COUNT'EM)
     # action = "proceed" also answers the flashing V06N64 in P64 (P64CEED)
+    # action = "keys" value = "V16N68E" | "KEYREL"   # DSKY keys (KEYRUPT1 -> CHARIN), one every
+    #          interval_s = 0.5 (default; estimated: about two keys a second); V16N68E keys the noun-68
+    #          monitor (MONREQ every 1 s, MONDO; NVSUB busy), KEYREL releases the DSKY
 
     [p64]                         # start at high gate in P64 (jobs/p64.py); [initial] is then ignored
     config = "B"                  # Memo 194 configuration A | B | C
@@ -66,12 +86,22 @@ from .errors import InputError
 
 BUILTIN = Path(__file__).parent / "scenarios"
 
-_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64"}
+_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64", "disturbance"}
 _SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "seed"}
 _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
          "manual_thrust_N"}
-_OPTS = {"lrbypass", "flundisp", "job_cost_scale"}
-_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click"}
+_OPTS = {"lrbypass", "flundisp", "job_cost_scale", "radar_interlock", "attitude", "dap_deadband_deg"}
+ATTITUDE_MODELS = ("rigidbody", "approximation")
+"""[options] attitude: the plant's attitude model and the DAP that flies it (guidance/plant/lm.py ATT_MODEL):
+'rigidbody' = the rigid body under the LM131R1 DAP (tasks/dap.py, guidance/dap/); 'approximation' = the
+former per-axis tracker with the fixed-cost DAP stand-in."""
+DEFAULT_ATTITUDE = "rigidbody"
+_DIST = {"cdu_offset", "torque"}
+_CDU_OFFSET = {"amplitude_deg", "periods_s", "update_ms"}
+_TORQUE = {"constant_nm", "amplitude_nm", "period_s", "phase_deg"}
+_ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click", "keys"}
+_KEYED = ("V16N68E", "KEYREL")          # the keyed sequences the DSKY model knows (jobs/displays.py CHARIN)
+KEY_INTERVAL_S = 0.5                    # estimated: a crew member keys about two keys a second
 _P64 = {"config", "fix", "quant_mode", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
         "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
 
@@ -166,6 +196,10 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
     opts = raw.get("options", {})
     _keys(opts, _OPTS, "options")
     oo = {"lrbypass": False, "flundisp": False, "job_cost_scale": 1.0}
+    if "radar_interlock" in opts:          # only when given: configs without it stay as they were
+        oo["radar_interlock"] = opts["radar_interlock"]
+        if not isinstance(oo["radar_interlock"], bool):
+            raise InputError("options.radar_interlock must be true or false")
     for k in ("lrbypass", "flundisp"):
         if k in opts:
             if not isinstance(opts[k], bool):
@@ -173,6 +207,15 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             oo[k] = opts[k]
     if "job_cost_scale" in opts:
         oo["job_cost_scale"] = _num(opts["job_cost_scale"], "options.job_cost_scale", 0, 10, lo_open=True)
+    att = opts.get("attitude", DEFAULT_ATTITUDE)
+    if att not in ATTITUDE_MODELS:
+        raise InputError(f"options.attitude must be one of {', '.join(ATTITUDE_MODELS)}, not {att!r}")
+    if att != DEFAULT_ATTITUDE:
+        oo["attitude"] = att
+    if "dap_deadband_deg" in opts:
+        if att != "rigidbody":
+            raise InputError("options.dap_deadband_deg needs options.attitude = 'rigidbody' (the LM131R1 DAP)")
+        oo["dap_deadband_deg"] = _num(opts["dap_deadband_deg"], "options.dap_deadband_deg", 0, 5, lo_open=True)
     out["options"] = oo
     pl = raw.get("padload", {})
     if not isinstance(pl, dict):
@@ -183,13 +226,24 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
         _num(v, f"padload.{k}")
     out["padload"] = dict(pl)
     out["tloss"] = _tloss(raw.get("tloss", {"percent": 0.0}), out["duration_s"])
+    if "disturbance" in raw:               # only then: configs without one stay as they were
+        dist = _disturbance(raw["disturbance"])
+        if oo.get("attitude", DEFAULT_ATTITUDE) != "rigidbody":
+            raise InputError("[disturbance] needs options.attitude = 'rigidbody' (the LM131R1 DAP on the rigid body)")
+        out["disturbance"] = dist
+        if "cdu_offset" in dist:
+            if "percent" not in out["tloss"]:
+                raise InputError("disturbance.cdu_offset adds its CDU counter cycles to the stolen time: "
+                                 "[tloss] must then be a constant percent")
+            # the stolen-time model includes the offset's counter cycles (tloss/models.py tloss_model)
+            out["tloss"]["cdu_offset"] = dict(dist["cdu_offset"], until_s=out["duration_s"])
     crew = raw.get("crew", [])
     if not isinstance(crew, list):
         raise InputError("[[crew]] must be an array of tables")
     events = []
     last = -1.0
     for i, ev in enumerate(crew):
-        _keys(ev, {"t_s", "action", "value", "prio", "manual_thrust_N"}, f"crew #{i + 1}")
+        _keys(ev, {"t_s", "action", "value", "prio", "manual_thrust_N", "interval_s"}, f"crew #{i + 1}")
         if "t_s" not in ev or "action" not in ev:
             raise InputError(f"crew event #{i + 1} needs t_s and action")
         t = _num(ev["t_s"], f"crew #{i + 1} t_s", 0)
@@ -221,6 +275,8 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             if not isinstance(v, dict) or not v or set(v) - {"az", "el"} or any(
                     isinstance(x, bool) or not isinstance(x, int) or not -20 <= x <= 20 for x in v.values()):
                 raise InputError(f"crew #{i + 1}: lpd_click value must be {{az = n, el = n}} (integers -20..20)")
+        elif a == "keys":
+            e.update(_crew_keys(ev, i))
         elif a == "extra_jobs":
             if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 20:
                 raise InputError(f"crew #{i + 1}: extra_jobs value must be an integer 1..20")
@@ -238,6 +294,51 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             raise InputError(f"program {prog} has no P64 data, so the scenario cannot start in P64 "
                              f"(programs with P64 data: {', '.join(with_p64)})")
         out["p64"] = _p64(raw["p64"])
+    return out
+
+
+def _crew_keys(ev: dict, i: int) -> dict:
+    """A "keys" crew event: a keyed sequence the DSKY model knows and the spacing of its keys."""
+    if ev.get("value") not in _KEYED:
+        raise InputError(f"crew #{i + 1}: keys value must be one of {', '.join(_KEYED)}")
+    return {"interval_s": _num(ev.get("interval_s", KEY_INTERVAL_S), f"crew #{i + 1} interval_s", 0.05, 10)}
+
+
+def _triple(v, what: str, lo=None, hi=None, lo_open=False) -> list:
+    if not isinstance(v, list) or len(v) != 3:
+        raise InputError(f"{what} must be a list of three numbers")
+    return [_num(x, what, lo, hi, lo_open=lo_open) for x in v]
+
+
+def _disturbance(t) -> dict:
+    """[disturbance]: the open-loop CDU offset and the closed-loop torque (guidance/plant/disturbance.py)."""
+    _keys(t, _DIST, "disturbance")
+    out = {}
+    if "cdu_offset" in t:
+        c = t["cdu_offset"]
+        _keys(c, _CDU_OFFSET, "disturbance.cdu_offset")
+        if "amplitude_deg" not in c:
+            raise InputError("disturbance.cdu_offset needs amplitude_deg")
+        upd = _num(c.get("update_ms", 10.0), "disturbance.cdu_offset.update_ms", 0, 1000, lo_open=True)
+        if (upd * TICKS_PER_MS) != int(upd * TICKS_PER_MS) or int(upd * TICKS_PER_MS) % TICKS_PER_MS:
+            raise InputError("disturbance.cdu_offset.update_ms must be a whole number of milliseconds")
+        out["cdu_offset"] = {"amplitude_deg": _num(c["amplitude_deg"], "disturbance.cdu_offset.amplitude_deg", 0, 20),
+                             "periods_s": _triple(c.get("periods_s", [7.0, 11.0, 13.0]),
+                                                  "disturbance.cdu_offset.periods_s", 0, 1e4, lo_open=True),
+                             "update_ms": upd}
+    if "torque" in t:
+        q = t["torque"]
+        _keys(q, _TORQUE, "disturbance.torque")
+        tq = {"constant_nm": _triple(q.get("constant_nm", [0.0, 0.0, 0.0]), "disturbance.torque.constant_nm",
+                                     -1e5, 1e5),
+              "amplitude_nm": _triple(q.get("amplitude_nm", [0.0, 0.0, 0.0]), "disturbance.torque.amplitude_nm",
+                                      -1e5, 1e5),
+              "period_s": _triple(q.get("period_s", [1.0, 1.0, 1.0]), "disturbance.torque.period_s", 0, 1e4,
+                                  lo_open=True),
+              "phase_deg": _triple(q.get("phase_deg", [0.0, 0.0, 0.0]), "disturbance.torque.phase_deg", -360, 360)}
+        out["torque"] = tq
+    if not out:
+        raise InputError("[disturbance] needs cdu_offset and/or torque")
     return out
 
 
@@ -275,10 +376,10 @@ MAX_ONSET_S = 3600.0
 def _tloss(t, duration_s: float) -> dict:
     if not isinstance(t, dict):
         raise InputError("[tloss] must be a table")
-    _keys(t, {"percent", "profile", "sources", "bursts", "onset_s"}, "tloss")
-    given = [k for k in ("percent", "profile", "sources", "bursts") if k in t]
+    _keys(t, {"percent", "profile", "sources", "bursts", "rr_cdu", "onset_s"}, "tloss")
+    given = [k for k in ("percent", "profile", "sources", "bursts", "rr_cdu") if k in t]
     if len(given) != 1:
-        raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts")
+        raise InputError("[tloss] needs exactly one of percent, profile, sources, bursts, rr_cdu")
     out = _tloss_model(t, given[0])
     if "onset_s" in t:
         out["onset_s"] = _onset(t["onset_s"], out)
@@ -301,6 +402,8 @@ def _onset(v, model: dict) -> float:
 
 def _tloss_model(t: dict, k: str) -> dict:
     v = t[k]
+    if k == "rr_cdu":
+        return _rr_cdu(v)
     if k == "percent":
         return {"percent": _num(v, "tloss.percent", 0, 100, hi_open=True)}
     if k == "profile":
@@ -342,9 +445,25 @@ def _tloss_model(t: dict, k: str) -> dict:
     return {"bursts": {"mct": int(mct), "period_ms": per, "phase_ms": ph}}
 
 
+def _rr_cdu(v) -> dict:
+    """[tloss] rr_cdu: the rendezvous-radar CDUs as counter sources (apollo11.md 2.3): one source per
+    channel at machine.toml's rate times ``scale``, switched on from start_s to stop_s (None: to the end)."""
+    from executive.data_tables import machine_constants
+
+    _keys(v, {"start_s", "stop_s", "scale"}, "tloss.rr_cdu")
+    cdu = machine_constants()["counters"]["rr_cdu"]
+    scale = _num(v.get("scale", 1.0), "tloss.rr_cdu scale", 0, 1)
+    a = _num(v.get("start_s", 0.0), "tloss.rr_cdu start_s", 0)
+    b = v.get("stop_s")
+    if b is not None:
+        b = _num(b, "tloss.rr_cdu stop_s", a)
+    rate = cdu["rate_per_channel"] * scale
+    return {"sources": [{"rate": rate, "start_s": a, "stop_s": b} for _ in range(cdu["channels"])]}
+
+
 # --- --set KEY=VALUE (command-line overrides of any scenario key) ----------------------------------
 
-_TLOSS_MODELS = ("percent", "profile", "sources", "bursts")
+_TLOSS_MODELS = ("percent", "profile", "sources", "bursts", "rr_cdu")
 
 
 def parse_set(text: str) -> tuple[str, object]:
@@ -427,12 +546,15 @@ FIELDS = {
         ("lrbypass", "false", "LRBYPASS: no radar reads, radar jobs or R12 processing"),
         ("flundisp", "false", "FLUNDISP: P66 passes end without a display"),
         ("job_cost_scale", "1.0", "multiplies every job cost of the cost table (sensitivity)"),
+        ("radar_interlock", "false", "RADSTALL's two-readers check, BAILOUT 1210/31210 (off by default)"),
     ],
     "tloss": [
         ("percent", "0.0", "constant TLOSS, % of processor time stolen (0 <= percent < 100)"),
         ("profile", "[[0.0, 0.0], [120.0, 60.0]]", "piecewise linear: [time_s, percent] points"),
         ("sources", "[{ rate = 6400, start_s = 0.0, stop_s = 60.0 }]", "counter inputs, 1 MCT per count"),
         ("bursts", "{ mct = 128, period_ms = 10.0, phase_ms = 0.0 }", "discrete blocks of stolen time"),
+        ("rr_cdu", "{ start_s = 0.0, stop_s = 150.0, scale = 1.0 }",
+         "Apollo 11's rendezvous-radar CDUs: 2 x 6,400 counts/s (15 %) times scale"),
         ("onset_s", "0.0", "the TLOSS starts at this time, s (none before; its place in the 2-s cycle is its phase)"),
     ],
     "p64": [
@@ -461,6 +583,7 @@ CREW_ACTIONS = [
     'action = "proceed"     PROCEED on the flashing V06N60 (in P64: V06N64, P64CEED)',
     'action = "extra_jobs"  value = 8  prio = 0o10   (a burst of extra NOVAC jobs: a load study)',
     'action = "lpd_click"   value = { az = 1, el = -2 }  (LPD redesignation clicks, P64)',
+    'action = "keys"        value = "V16N68E" | "KEYREL"  interval_s = 0.5  (DSKY keys, one KEYRUPT1 each)',
 ]
 
 
