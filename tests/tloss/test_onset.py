@@ -166,3 +166,22 @@ def test_delayed_models_pass_the_invariants_and_rebuild_from_the_header(model):
     summary, violations = run_checked(cfg)
     assert violations == []
     assert summary["tloss_model"]["onset_s"] == onset
+
+
+def test_with_a_cdu_offset_only_the_percent_starts_at_the_onset():
+    """hover-disturbed: the open-loop CDU offset's counter cycles (the disturbance's) are stolen from
+    t = 0 whatever the onset; 20 % from 2.5 s is added on top of them: the model with the onset equals
+    the one without below the onset, and exceeds the 0 % one by exactly 1/5 from it on."""
+    from executive.clock import TICKS_PER_SECOND as S
+
+    cfg0 = _cfg_d(tloss=0)
+    cfg = _cfg_d(tloss=20, onset_s=2.5)
+    base, late = tloss_model(cfg0["tloss"]), tloss_model(cfg["tloss"])
+    ticks = [0, 1, S, 2 * S, int(2.5 * S) - 1, int(2.5 * S), 3 * S, 7 * S + 123, 20 * S]
+    assert [late.fraction_at(t) - base.fraction_at(t) for t in ticks] == [0] * 5 + [Fraction(1, 5)] * 4
+    assert base.fraction_at(3 * S) > 0                 # the offset is moving: its counter cycles are there
+    assert runner.run(cfg)["tloss_model"]["onset_s"] == 2.5
+
+
+def _cfg_d(**kw):
+    return runner.build_config("hover-disturbed", sets=[["scenario.duration_s", 20.0]], **kw)
