@@ -1,4 +1,4 @@
-"""The `tloss` command line: run, sweep, timeline, scenarios, programs.
+"""The `tloss` command line: run, sweep, timeline, budget, study (atlas, memo143), scenarios, programs.
 
 Conventions: results go to stdout and nothing else does (progress and notes go to stderr, the
 progress bar only when stderr is a terminal); every error is one line on stderr with exit
