@@ -1,4 +1,4 @@
-"""The `tloss` command line: run, sweep, timeline, scenarios, programs.
+"""The `tloss` command line: run, sweep, timeline, budget, study (atlas, memo143), scenarios, programs.
 
 Conventions: results go to stdout and nothing else does (progress and notes go to stderr, the
 progress bar only when stderr is a terminal); every error is one line on stderr with exit
@@ -120,6 +120,15 @@ def add_set_option(parser) -> None:
                              "tloss.profile=[[0,0],[60,40]], padload.TAUHZ=5 (see `tloss scenarios --show NAME`)")
 
 
+def add_phase_option(parser) -> None:
+    """Add ``--phase S`` (the TLOSS onset, [tloss] onset_s) to a sub-command that runs a scenario;
+    `_build_config` passes it on (``args.phase``).  Used by run, sweep, timeline and budget."""
+    parser.add_argument("--phase", metavar="S", type=_seconds,
+                        help="TLOSS onset, s: no TLOSS before it, the scenario's (or --tloss's) from it on "
+                             "(sets [tloss] onset_s; its place in the 2-s READACCS cycle, which starts at "
+                             "every even second, is its phase; default: the scenario's, normally 0)")
+
+
 def _sets(args):
     """The --set pairs as a list of [KEY, value] (None without any)."""
     sets = getattr(args, "sets", None)
@@ -129,6 +138,8 @@ def _sets(args):
 def _build_config(args, tloss=None, seed=None):
     r = _runner()
     kw = {"sets": _sets(args)} if _sets(args) else {}
+    if getattr(args, "phase", None) is not None:
+        kw["onset_s"] = args.phase
     return r.build_config(scenario=args.scenario, program=args.program,
                           tloss=tloss, seed=seed, job_cost_scale=getattr(args, "job_cost_scale", None), **kw)
 
@@ -194,6 +205,9 @@ def tloss_words(model) -> str:
     """A TLOSS model in words: 'TLOSS 25 %', 'TLOSS profile 0 -> 60 % (peak 60 %)' ..."""
     if not isinstance(model, dict):
         return "TLOSS ?"
+    if model.get("onset_s"):
+        rest = {k: v for k, v in model.items() if k != "onset_s"}
+        return f"{tloss_words(rest)} from {_g(model['onset_s'])} s (none before)"
     if "percent" in model:
         return f"TLOSS {_g(model['percent'])} %"
     if "profile" in model:
@@ -580,12 +594,18 @@ def _sweep_defaults(args) -> None:
             args.job_cost_scale = prev["job_cost_scale"]
         if not args.sets and isinstance(prev.get("sets"), list):
             args.sets = [tuple(kv) for kv in prev["sets"]]
+        if args.phases is None and isinstance(prev.get("phases"), int):
+            args.phases = prev["phases"]
+        if args.phase is None and isinstance(prev.get("phase_s"), str):
+            args.phase = float(prev["phase_s"])
     for k, v in SWEEP_DEFAULTS.items():
         if getattr(args, k) is None:
             setattr(args, k, v)
 
 
 def cmd_sweep(args) -> int:
+    from decimal import Decimal
+
     from . import plot, sweep
     from .grid import parse_grid
     from .progress import RichProgress
@@ -611,7 +631,8 @@ def cmd_sweep(args) -> int:
         _check_dir(t)
     spec = sweep.Spec(scenario=args.scenario, program=args.program, grid=grid, seeds=args.seeds,
                       job_cost_scale=args.job_cost_scale,
-                      sweep_seed=args.seed, sets=_sets(args))
+                      sweep_seed=args.seed, sets=_sets(args), phases=args.phases,
+                      phase_s=None if args.phase is None else Decimal(repr(args.phase)))
     plan = sweep.make_plan(spec)
     own = _scenario_tloss(args.scenario, spec.sets)
     if own is not None:
@@ -624,7 +645,8 @@ def cmd_sweep(args) -> int:
     if args.scheduler and args.executor != "dask":
         raise InputError("--scheduler needs --executor dask")
     def announce(todo, done, workers):
-        print(f"tloss sweep: {len(plan.runs)} runs ({len(grid)} TLOSS levels x {args.seeds} seeds), "
+        per = f" x {args.phases} phases" if args.phases else ""
+        print(f"tloss sweep: {len(plan.runs)} runs ({len(grid)} TLOSS levels{per} x {args.seeds} seeds), "
               f"{done} already done, {todo} to run on {args.executor} x {workers}, into {out}",
               file=sys.stderr)
 
@@ -638,7 +660,7 @@ def cmd_sweep(args) -> int:
         return 130
     first = plan.runs[0]
     title = (f"regime table: {first.get('scenario') or args.scenario} / {first.get('program') or args.program}, "
-             f"{len(plan.runs)} runs ({args.seeds} per level), config {plan.config_hash[:19]}")
+             f"{len(plan.runs)} runs ({len(plan.runs) // len(grid)} per level), config {plan.config_hash[:19]}")
     if args.json:
         _out(_dump(res.regime) + "\n")
     else:
@@ -649,6 +671,109 @@ def cmd_sweep(args) -> int:
     if res.failed:
         print(f"tloss sweep: {res.failed} runs failed (see {out}/journal.jsonl); "
               "--resume retries them", file=sys.stderr)
+        return 1
+    return 0
+
+
+# --- tloss study atlas ---------------------------------------------------------------------------
+
+def _names(s: str) -> list[str]:
+    names = [x.strip() for x in s.split(",") if x.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"{s!r} names nothing (a comma list)")
+    return names
+
+
+def _decimal(s: str):
+    from decimal import Decimal, InvalidOperation
+
+    try:
+        d = Decimal(s.strip())
+    except InvalidOperation:
+        raise argparse.ArgumentTypeError(f"{s!r} is not a number") from None
+    if not d.is_finite() or d <= 0:
+        raise argparse.ArgumentTypeError(f"{s!r} must be a number > 0")
+    return d
+
+
+ATLAS_DEFAULTS = {"max_tloss": "60", "step": "0.25", "phases": 8, "seeds": 1, "seed": 0}
+
+
+def _atlas_defaults(args) -> None:
+    """The atlas parameters not given: from the atlas in --out with --resume, else ATLAS_DEFAULTS."""
+    from decimal import Decimal
+
+    from .atlas import ATLAS
+
+    prev = None
+    if args.resume and args.out and os.path.exists(os.path.join(args.out, ATLAS)):
+        try:
+            with open(os.path.join(args.out, ATLAS), encoding="utf-8") as f:
+                prev = json.load(f).get("atlas")
+        except (OSError, ValueError, AttributeError):
+            prev = None
+    if isinstance(prev, dict):
+        for key, name in (("revisions", "revisions"), ("scenarios", "scenarios")):
+            if getattr(args, name) is None and isinstance(prev.get(key), list):
+                setattr(args, name, prev[key])
+        for key in ("max_tloss", "step"):
+            if getattr(args, key) is None and isinstance(prev.get(key), str):
+                setattr(args, key, Decimal(prev[key]))
+        for key, name in (("phases", "phases"), ("seeds", "seeds"), ("sweep_seed", "seed")):
+            if getattr(args, name) is None and isinstance(prev.get(key), int):
+                setattr(args, name, prev[key])
+        if not args.sets and isinstance(prev.get("sets"), list):
+            args.sets = [tuple(kv) for kv in prev["sets"]]
+    for k, v in ATLAS_DEFAULTS.items():
+        if getattr(args, k) is None:
+            setattr(args, k, Decimal(v) if isinstance(v, str) else v)
+
+
+def cmd_study_atlas(args) -> int:
+    """`tloss study atlas`: every revision x scenario x TLOSS level x onset phase (tloss.atlas)."""
+    from . import atlas
+    from .progress import RichProgress
+
+    if args.out == "-":
+        raise InputError("--out -: an atlas writes a directory, not stdout (the summary goes to stdout)")
+    if args.resume and not args.out:
+        raise InputError("--resume needs --out DIR, the directory of the atlas to finish")
+    if args.scheduler and args.executor != "dask":
+        raise InputError("--scheduler needs --executor dask")
+    _atlas_defaults(args)
+    if args.max_tloss >= 100:
+        raise InputError(f"--max-tloss {args.max_tloss} must be below 100")
+    spec = atlas.AtlasSpec(revisions=args.revisions, scenarios=args.scenarios, max_tloss=args.max_tloss,
+                           step=args.step, phases=args.phases, seeds=args.seeds, sweep_seed=args.seed,
+                           sets=_sets(args))
+    plan = atlas.plan_atlas(spec, runner=args.runner,
+                            note=lambda m: print(f"tloss study atlas: note: {m}", file=sys.stderr))
+    out = args.out or f"tloss-atlas-{plan.config_hash.split(':')[1][:10]}"
+    jobs = 1 if args.executor == "serial" else (args.jobs or os.cpu_count() or 1)
+
+    def announce(todo, done, workers):
+        print(f"tloss study atlas: {plan.runs} runs in {len(plan.cells)} cells (revision x scenario), "
+              f"{done} already done, {todo} to run on {args.executor} x {workers}, into {out}", file=sys.stderr)
+
+    res = atlas.run_atlas(plan, out, executor=args.executor, jobs=jobs, scheduler=args.scheduler,
+                          resume=args.resume, batch=args.batch, progress=RichProgress("atlas"),
+                          announce=announce,
+                          warn=lambda m: print(f"tloss study atlas: warning: {m}", file=sys.stderr))
+    if res.interrupted:
+        print(f"tloss study atlas: interrupted after {res.skipped + res.ran} of {plan.runs} runs; "
+              f"finish it with --resume --out {out}", file=sys.stderr)
+        return 130
+    if args.json:
+        _out(_dump({"config_hash": plan.config_hash, "cells": res.summary}) + "\n")
+    else:
+        _out(atlas.summary_table(res.summary, plan))
+    rate = f", {res.ran / res.wall_s:.2f} runs/s" if res.ran and res.wall_s > 0 else ""
+    print(f"tloss study atlas: {res.ran} runs done, {res.skipped} already done, {res.failed} failed, "
+          f"{res.wall_s:.1f} s{rate}; results in {out}/atlas.parquet, per cell in {out}/<revision>/<scenario>/",
+          file=sys.stderr)
+    if res.failed:
+        print(f"tloss study atlas: {res.failed} runs failed (see the cells' journal.jsonl); --resume retries them",
+              file=sys.stderr)
         return 1
     return 0
 
@@ -683,8 +808,8 @@ def cmd_timeline(args) -> int:
     if args.output and args.output != "-":
         _check_dir(args.output)
     if args.input:
-        if any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed")) or getattr(args, "sets", None):
-            raise InputError("--input renders a recorded trace: drop --scenario/--program/--tloss/--seed/--set")
+        if any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed", "phase")) or getattr(args, "sets", None):
+            raise InputError("--input renders a recorded trace: drop --scenario/--program/--tloss/--seed/--set/--phase")
         records = read_trace_file(args.input)
         meta = {"trace": "stdin" if args.input == "-" else os.path.basename(args.input)}
         tloss = _recorded_tloss(args.input)
@@ -726,9 +851,9 @@ def cmd_budget(args) -> int:
     from .grid import fmt, parse_grid
 
     if args.input:
-        if (any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed", "job_cost_scale"))
+        if (any(getattr(args, k) is not None for k in ("scenario", "program", "tloss", "seed", "job_cost_scale", "phase"))
                 or getattr(args, "sets", None)):
-            raise InputError("--input budgets a recorded trace: drop --scenario/--program/--tloss/--seed/--set")
+            raise InputError("--input budgets a recorded trace: drop --scenario/--program/--tloss/--seed/--set/--phase")
     if args.plot:
         budget.check_plot_target(args.plot)      # refuse a bad --plot before running anything
     budgets = []
@@ -811,8 +936,8 @@ def build_parser() -> Parser:
     _add_sweep(sub)
     _add_timeline(sub)
     _add_budget(sub)
-    _add_listings(sub)
     _add_study(sub)
+    _add_listings(sub)
     add_check_parser(sub)
     return p
 
@@ -830,6 +955,7 @@ def _add_run(sub) -> None:
                               "The seed changes only the landing-radar noise.")
     _scenario_args(r)
     add_set_option(r)
+    add_phase_option(r)
     r.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
     r.add_argument("--trace", metavar="FILE",
                    help="also write the detailed event trace to FILE (- is stdout; the summary then goes "
@@ -852,7 +978,9 @@ def _add_sweep(sub) -> None:
                               "--scheduler tcp://HOST:8786 uses a running one)\n"
                               "  tloss sweep --tloss 0:30:5 --plot regime          (also writes regime.png and "
                               "regime.svg here)\n"
-                              "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=60 --tloss 0:40:10\n\n"
+                              "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=60 --tloss 0:40:10\n"
+                              "  tloss sweep --scenario hover-lr-bypassed --set scenario.duration_s=30 --tloss 20,40 "
+                              "--phases 4   (TLOSS onsets at 2, 2.5, 3, 3.5 s)\n\n"
                               "A sweep replaces the scenario's TLOSS model by each constant of --tloss (a note\n"
                               "says so when the scenario has a profile, sources or bursts).")
     _scenario_args(s, tloss_help=None)
@@ -862,6 +990,11 @@ def _add_sweep(sub) -> None:
                         "(default 0:60:1)")
     s.add_argument("--seeds", metavar="N", type=_pos_int,
                    help="seeds (replicates) per TLOSS level (default 1)")
+    add_phase_option(s)
+    s.add_argument("--phases", metavar="N", type=_pos_int,
+                   help="TLOSS onsets per level, evenly spaced across one 2-s guidance cycle: onset k is "
+                        "B + k x 2 s / N to the nearest tick, B = --phase or the first READACCS (2 s) "
+                        "(default: one, the scenario's)")
     s.add_argument("--seed", metavar="N", type=_int,
                    help="the sweep seed from which every run's seed is derived (default 0)")
     s.add_argument("--jobs", metavar="N", type=_pos_int, help="worker processes (default: CPU count)")
@@ -897,6 +1030,7 @@ def _add_timeline(sub) -> None:
                               "higher start (--set initial.h_m=...).")
     _scenario_args(t)
     add_set_option(t)
+    add_phase_option(t)
     t.add_argument("--from", dest="t_from", metavar="S", type=_seconds, help="start of the interval (s)")
     t.add_argument("--to", dest="t_to", metavar="S", type=_seconds, help="end of the interval (s)")
     t.add_argument("--format", choices=("text", "perfetto", "vcd", "csv", "html"),
@@ -925,6 +1059,7 @@ def _add_budget(sub) -> None:
                               "  tloss run --tloss 20 --trace t.jsonl && tloss budget --input t.jsonl")
     _scenario_args(b, tloss_help=None)
     add_set_option(b)
+    add_phase_option(b)
     b.add_argument("--tloss", metavar="LIST",
                    help="TLOSS levels in percent, as for sweep: start:stop:step (stop included) or a comma "
                         "list (default: the scenario's own TLOSS)")
@@ -936,6 +1071,72 @@ def _add_budget(sub) -> None:
     b.add_argument("--input", metavar="TRACE",
                    help="budget a recorded trace file (tloss run --trace FILE) instead of running")
     b.set_defaults(func=cmd_budget)
+
+
+def _add_study(sub) -> None:
+    """`tloss study STUDY`: named studies, one sub-command each (``_add_study_atlas``,
+    ``_add_study_memo143``)."""
+    st = sub.add_parser("study", help="named studies: atlas (TLOSS at scale, on Dask), memo143",
+                        formatter_class=Formatter,
+                        description="Named studies, one sub-command each: atlas (every revision x scenario x TLOSS\n"
+                                    "level x onset phase, many sweeps run as one resumable command on Dask) and\n"
+                                    "memo143 (Luminary Memo 143's automatic-P66 oscillation on the machine).",
+                        epilog="examples:\n"
+                               "  tloss study memo143 --json\n"
+                               "  tloss study atlas --revisions LM131R1 --scenarios hover-lr-bypassed --max-tloss 40 "
+                               "--step 20 --phases 2 --set scenario.duration_s=10 --jobs 2 --out atlas1\n\n"
+                               "`tloss study atlas --help` and `tloss study memo143 --help` say more.")
+    studies = st.add_subparsers(dest="study", metavar="STUDY", parser_class=Parser)
+    studies.required = True
+    _add_study_atlas(studies)
+    _add_study_memo143(studies)
+
+
+def _add_study_atlas(study_subparsers) -> None:
+    a = study_subparsers.add_parser(
+        "atlas", help="every revision x scenario x TLOSS level x onset phase, on Dask",
+        formatter_class=Formatter,
+        description="The TLOSS atlas: every program revision, the scenarios hover-lr-bypassed, hover-lr-on,\n"
+                    "hover-disturbed and apollo13-p66 (those in this tree; a missing default one is skipped\n"
+                    "with a note), TLOSS 0 to 60 % in 0.25 % steps at 8 onset phases over the 2-s cycle:\n"
+                    "about 40,000 runs on Dask (a local cluster of --jobs workers, or --scheduler ADDRESS),\n"
+                    "resumable.  Writes atlas.parquet (every run), summary.txt/.json and atlas.png, and per\n"
+                    "revision and scenario a sweep directory REVISION/SCENARIO/ with results.parquet,\n"
+                    "regime.txt, regime.json and regime.png; prints the summary table.",
+        epilog="examples:\n"
+               "  tloss study atlas --revisions LM131R1 --scenarios hover-lr-bypassed --max-tloss 40 --step 10 "
+               "--phases 2 --set scenario.duration_s=20 --out a1\n"
+               "  tloss study atlas --out a1 --resume            (finish an interrupted atlas)\n"
+               "  tloss study atlas --scheduler tcp://HOST:8786 --out atlas   (the full atlas on a running cluster)\n"
+               "  tloss study atlas --revisions LM131R1,LUMINARY131 --scenarios hover-lr-bypassed --step 1 "
+               "--max-tloss 40 --phases 4")
+    a.add_argument("--revisions", metavar="LIST", type=_names,
+                   help="comma list of program revisions (default: every one, see `tloss programs`)")
+    a.add_argument("--scenarios", metavar="LIST", type=_names,
+                   help="comma list of scenarios, each of which must exist (default: hover-lr-bypassed, "
+                        "hover-lr-on, hover-disturbed, apollo13-p66, those in this tree)")
+    a.add_argument("--max-tloss", metavar="PERCENT", type=_decimal, dest="max_tloss",
+                   help="highest TLOSS level, %% (default 60)")
+    a.add_argument("--step", metavar="PERCENT", type=_decimal, help="TLOSS step, %% (default 0.25)")
+    a.add_argument("--phases", metavar="N", type=_pos_int,
+                   help="onset phases per level, evenly spaced across the first whole 2-s guidance cycle, "
+                        "from the first READACCS at 2 s (default 8)")
+    a.add_argument("--seeds", metavar="N", type=_pos_int, help="seeds per level and phase (default 1)")
+    a.add_argument("--seed", metavar="N", type=_int, help="the sweep seed (default 0)")
+    add_set_option(a)
+    a.add_argument("--executor", choices=("dask", "process", "serial"), default="dask",
+                   help="where runs execute (default dask)")
+    a.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a running Dask scheduler (default: a local cluster of --jobs workers)")
+    a.add_argument("--jobs", metavar="N", type=_pos_int, help="local workers (default: CPU count)")
+    a.add_argument("--batch", metavar="N", type=_pos_int, help="runs per task (default: automatic)")
+    a.add_argument("--out", metavar="DIR", help="output directory (default tloss-atlas-<config hash>)")
+    a.add_argument("--resume", action="store_true",
+                   help="finish the atlas in --out (its parameters are the defaults): skip runs done, "
+                        "refuse if the configuration changed")
+    a.add_argument("--json", action="store_true", help="print the summary as one JSON object instead")
+    a.add_argument("--runner", default="tloss.runner:run", help=argparse.SUPPRESS)   # tests: a stand-in runner
+    a.set_defaults(func=cmd_study_atlas)
 
 
 def _add_listings(sub) -> None:
@@ -953,15 +1154,15 @@ def _add_listings(sub) -> None:
     pr.set_defaults(func=cmd_programs)
 
 
-def _add_study(sub) -> None:
-    st = sub.add_parser("study", help="run a named study (memo143)", formatter_class=Formatter,
-                        description="Run a named study on the machine and print its result.\n"
-                                    "memo143: Luminary Memo 143's automatic-P66 oscillation with the thrust held\n"
-                                    "at hover, at the soft throttle stop and at maximum thrust (the rigid-body\n"
-                                    "plant and the LM131R1 DAP; tloss/memo143.py).",
-                        epilog="examples:\n  tloss study memo143\n  tloss study memo143 --json\n"
-                               "  tloss study memo143 --plot memo143.png")
-    st.add_argument("name", choices=("memo143",), help="the study")
+def _add_study_memo143(study_subparsers) -> None:
+    st = study_subparsers.add_parser(
+        "memo143", help="Memo 143's automatic-P66 oscillation on the machine", formatter_class=Formatter,
+        description="Run a named study on the machine and print its result.\n"
+                    "memo143: Luminary Memo 143's automatic-P66 oscillation with the thrust held\n"
+                    "at hover, at the soft throttle stop and at maximum thrust (the rigid-body\n"
+                    "plant and the LM131R1 DAP; tloss/memo143.py).",
+        epilog="examples:\n  tloss study memo143\n  tloss study memo143 --json\n"
+               "  tloss study memo143 --plot memo143.png")
     st.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
     st.add_argument("--plot", metavar="FILE",
                     help="also plot the attitude (CDUY) against time to FILE (.png, .svg, .pdf; no suffix: both)")
