@@ -10,6 +10,16 @@ Rows (wall times are the best of ``--reps`` repetitions, in this process):
   stretched so it simulates ~120 s; wall time with tracing off (``Trace(detail=False)``) and on;
 - emulator cost per event: that wall time (tracing off) / SimPy events processed (counted in a separate
   run by wrapping ``env.step``), as a ratio to the bare events;  events per simulated second;
+- bare-equivalent events per simulated second (issue 14): the descent's CPU time per simulated second
+  (tracing off) / the bare ``Timeout`` + callback event's CPU time, measured in the same run
+  (``bare_equiv_events_per_sim_s``; target <= 380);
+- where the time goes (``share_dap``, ``share_plant``, ``share_rest``): one more descent with
+  benchmark-only wrappers that accumulate ``time.perf_counter`` spent inside ``guidance.dap.dap_pass``
+  (the DAP's pass: the law the T5 jask computes) and inside ``guidance.plant.lm.LM.advance`` (the plant
+  brought up to the machine's instant, outermost calls only), as fractions of that run's wall time;
+  the rest is the Executive, the interrupt and job code and SimPy.  Each share times the bare-equivalent
+  figure gives that part's bare-equivalent events per simulated second (``bare_equiv_by_part``).  The
+  wrappers cost about a microsecond per call, so the shares are estimates (within ~2 %), not a profile;
 - sweep throughput: runs per second of ``runner.run`` over 12 short (35-s) configs with a
   ``ProcessPoolExecutor`` of 1 and of 2 workers (pools warmed up first), and the 2-worker scaling
   efficiency (throughput ratio / 2; 1.0 is linear).
@@ -112,6 +122,47 @@ def count_events(cfg):
     return n[0], s["sim_end_s"]
 
 
+def shares(cfg):
+    """Fractions of one descent's wall time spent in the DAP's pass and in the plant (see the module doc)."""
+    from guidance import dap as gdap
+    from guidance.plant import lm as plant_lm
+    acc = {"dap": 0.0, "plant": 0.0}
+    depth = [0]
+    clock = time.perf_counter
+    dap_pass = gdap.dap_pass
+    advance = plant_lm.LM.advance
+
+    def timed_dap(*args, **kw):
+        t = clock()
+        try:
+            return dap_pass(*args, **kw)
+        finally:
+            acc["dap"] += clock() - t
+
+    def timed_advance(self, *args, **kw):
+        if depth[0]:
+            return advance(self, *args, **kw)
+        depth[0] = 1
+        t = clock()
+        try:
+            return advance(self, *args, **kw)
+        finally:
+            depth[0] = 0
+            acc["plant"] += clock() - t
+
+    gdap.dap_pass = timed_dap
+    plant_lm.LM.advance = timed_advance
+    try:
+        t = clock()
+        runner.run(cfg)
+        total = clock() - t
+    finally:
+        gdap.dap_pass = dap_pass
+        plant_lm.LM.advance = advance
+    dap, plant = acc["dap"] / total, acc["plant"] / total
+    return {"dap": dap, "plant": plant, "rest": 1.0 - dap - plant}
+
+
 def sweep_configs(n=12):
     return [runner.build_config("attitude-hold-rod", tloss=2 + 2 * i, duration_s=35.0) for i in range(n)]
 
@@ -153,6 +204,10 @@ def main(argv=None):
                realtime_factor_off=sim_s / off, events=events, events_per_sim_s=events / sim_s,
                emu_event_us=off / events * 1e6, emu_event_cpu_us=CPU["off"] / events * 1e6)
     res["emu_vs_bare_callback_cpu"] = res["emu_event_cpu_us"] / res["bare_callback_event_cpu_us"]
+    res["bare_equiv_events_per_sim_s"] = CPU["off"] / sim_s / (res["bare_callback_event_cpu_us"] * 1e-6)
+    part = min((shares(cfg) for _ in range(R)), key=lambda d: d["rest"])
+    res.update(share_dap=part["dap"], share_plant=part["plant"], share_rest=part["rest"])
+    res["bare_equiv_by_part"] = {k: v * res["bare_equiv_events_per_sim_s"] for k, v in part.items()}
     res["emu_vs_bare_callback"] = res["emu_event_us"] / res["bare_callback_event_us"]
     res["emu_vs_bare_process"] = res["emu_event_us"] / res["bare_process_event_us"]
 
@@ -163,7 +218,8 @@ def main(argv=None):
         res.update(sweep_runs_per_s_1=r1, sweep_runs_per_s_2=r2, sweep_efficiency_2=r2 / r1 / 2)
 
     res["targets"] = {"descent_off_le_0.1s": res["descent_wall_off_s"] <= 0.1,
-                      "emu_event_le_3x_bare": res["emu_vs_bare_callback"] <= 3.0}
+                      "emu_event_le_3x_bare": res["emu_vs_bare_callback"] <= 3.0,
+                      "bare_equiv_le_380": res["bare_equiv_events_per_sim_s"] <= 380}
     if "sweep_efficiency_2" in res:
         res["targets"]["sweep_within_10pct_linear"] = res["sweep_efficiency_2"] >= 0.9
 
@@ -179,6 +235,11 @@ def main(argv=None):
          f"{res['emu_vs_bare_callback']:.2f}x cb, {res['emu_vs_bare_process']:.2f}x proc; "
          f"cpu {res['emu_event_cpu_us']:.2f} us = {res['emu_vs_bare_callback_cpu']:.2f}x cb"),
         ("events per simulated second", f"{res['events_per_sim_s']:.0f}", f"{events} in {sim_s:.1f} s"),
+        ("bare-equivalent events per simulated second", f"{res['bare_equiv_events_per_sim_s']:.0f}",
+         "cpu per simulated second / bare callback event cpu (target 380)"),
+        ("where the time goes (share of wall time)", f"DAP {res['share_dap'] * 100:.0f} %",
+         f"plant {res['share_plant'] * 100:.0f} %, rest {res['share_rest'] * 100:.0f} % (Executive, rupt/job code, SimPy); "
+         + ", ".join(f"{k} {v:.0f}" for k, v in res["bare_equiv_by_part"].items()) + " bare-equivalent events/sim-s"),
         (f"descent {sim_s:.0f} s @10 %, tracing off", f"{off * 1000:.1f} ms",
          f"{res['realtime_factor_off']:.0f}x real time; cpu {CPU['off'] * 1000:.1f} ms"),
         (f"descent {sim_s:.0f} s @10 %, tracing on", f"{on * 1000:.1f} ms",
