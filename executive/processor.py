@@ -305,6 +305,8 @@ class Processor:
         env = self.env
         push = self._push
         pnext = self._pnext
+        vectors = self.vectors
+        finish = self._finish
 
         def fire(ev, vector=vector, period=period):
             if self.halted:
@@ -316,6 +318,30 @@ class Processor:
                     h = x
             self._horizon = h
             push(t, Wake(None, fire))
+            fn = vectors.get(vector)
+            if fn.__class__ is int and not self.pending and self.rupt is None and not self._detail:
+                # the common case of a cost-only handler (DOWNRUPT, T4RUPT) inline: what request() ->
+                # _go() -> _take_interrupt() do when it is taken at once and accounted in one step
+                top = self.jask or self.cur
+                if self.jask is not None or not top.inhint:
+                    self._charge()
+                    now = env._now
+                    if ((top.overhead or top.remaining > 0)
+                            and not (self.newjob > 0 and top is self.cur and top.kind == "JOB")
+                            and not (top is self.idle and self.newjob != -1)):
+                        t_end = finish(now, fn)
+                        queue = env._queue
+                        if not queue or t_end < queue[0][0]:
+                            self._fold_t = t_end
+                            folded = self._folded
+                            folded[vector] = folded.get(vector, 0) + fn
+                            self._schedule(top)
+                            return
+                    # taken, but not in one step: the general path (the charge above is not repeated:
+                    # _charge at the same tick adds nothing)
+                    self.pending.append(vector)
+                    self._go()
+                    return
             self.request(vector)
         ev = self.env.timeout(first - self.env._now)
         ev.callbacks.append(fire)
