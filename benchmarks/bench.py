@@ -9,7 +9,7 @@ Rows (wall times are the best of ``--reps`` repetitions, in this process):
 - the benchmark descent: scenario attitude-hold-rod at 10 % constant TLOSS, the after-touchdown time
   stretched so it simulates ~120 s; wall time with tracing off (``Trace(detail=False)``) and on;
 - emulator cost per event: that wall time (tracing off) / SimPy events processed (counted in a separate
-  run by wrapping ``env.step``), as a ratio to the bare events;  events per simulated second;
+  run: the machine's ``events_run``, or by wrapping ``env.step`` before it had one), as a ratio to the bare events;  events per simulated second;
 - bare-equivalent events per simulated second (issue 14): the descent's CPU time per simulated second
   (tracing off) / the bare ``Timeout`` + callback event's CPU time, measured in the same run
   (``bare_equiv_events_per_sim_s``; target <= 380);
@@ -110,6 +110,9 @@ def descent_config():
 
 def count_events(cfg):
     r = runner.Run(cfg)
+    if hasattr(r.m, "events_run"):                          # the machine counts the events it runs
+        s = r.execute()
+        return r.m.events_run, s["sim_end_s"]
     env = r.m.env
     n = [0]
     step = env.step

@@ -38,6 +38,7 @@ class Accounting:
         self._window_idle = 0               # idle_ticks at the window's start
         self._window_exec = 0
         self._window_period = 0
+        self.events_run = 0                 # SimPy events processed by Processor.run (the benchmark reads it)
 
     def _spend(self, a) -> None:
         """Move the ticks ``a`` has used under its present name into the ledger."""

@@ -15,12 +15,20 @@ pins:
 
 An event pushed here therefore runs exactly where ``env.timeout(delay, value)`` with one callback
 would have run it.  pyproject bounds SimPy to the 4.1 series for this reason.
+
+``run_until(env, until)`` is ``env.run(until)`` for an int ``until`` without SimPy's per-event
+``step`` call: the same stop event (``URGENT`` at ``until``, scheduled exactly as ``run`` schedules
+it, and left on the heap afterwards as ``step`` leaves it), the same pops in the same order, the same
+check of a failed event; it returns the number of events it popped, the stop event included (what
+counting ``env.step`` calls gives).
 """
 from __future__ import annotations
 
-from heapq import heappush
+from heapq import heappop, heappush
 
-__all__ = ["NORMAL", "Wake", "push", "pusher", "now"]
+from simpy.events import URGENT, Event, EventPriority
+
+__all__ = ["NORMAL", "Wake", "push", "pusher", "now", "next_time", "run_until"]
 
 NORMAL = 1
 """``simpy.events.NORMAL``: the priority with which ``env.timeout`` schedules."""
@@ -64,3 +72,33 @@ def next_time(env):
     """The time of the earliest event on the heap, or None when it is empty."""
     queue = env._queue
     return queue[0][0] if queue else None
+
+
+def run_until(env, until: int) -> int:
+    """``env.run(until=until)`` for an int ``until`` (see the module doc); the number of events processed."""
+    if not isinstance(until, int):
+        raise TypeError(f"run_until needs an int tick, not {until!r}")
+    if until <= env._now:
+        raise ValueError(f"until ({until}) must be greater than the current simulation time")
+    stop = Event(env)
+    stop._ok = True
+    stop._value = None
+    env.schedule(stop, URGENT, until - env._now)
+    queue = env._queue
+    n = 0
+    while True:
+        env._now, _, _, event = heappop(queue)
+        n += 1
+        if event is stop:
+            # what step does with the stop event's StopSimulation: the event, with no callbacks left,
+            # rescheduled at the same tick ahead of everything (popped, doing nothing, by the next run)
+            stop.callbacks = []
+            env.schedule(stop, EventPriority(-1))
+            return n
+        callbacks, event.callbacks = event.callbacks, None
+        for callback in callbacks:
+            callback(event)
+        if not event._ok and not hasattr(event, "_defused"):
+            exc = type(event._value)(*event._value.args)
+            exc.__cause__ = event._value
+            raise exc

@@ -394,7 +394,8 @@ class Processor:
         self._go()
 
     def run(self, until: int) -> None:
-        self.env.run(until=until)
+        """Process every event before tick ``until`` (``env.run(until)``, through ``heap.run_until``)."""
+        self.events_run += heap.run_until(self.env, until)
 
     def finish(self) -> dict:
         """Stop: account the processor time and emit the totals (busy + idle + stolen = elapsed)."""

@@ -57,3 +57,59 @@ def test_pyproject_bounds_simpy_to_the_series_pinned_here():
     (spec,) = [d for d in deps if d.startswith("simpy")]
     assert spec == "simpy>=4.1,<4.2"
     assert re.match(r"4\.1(\.|$)", version("simpy"))
+
+
+def _schedule_mix(env, seen):
+    """Timeouts and Wakes at shared ticks, some pushing more at the same tick and later."""
+    push = heap.pusher(env)
+
+    def chain(e, k=0):
+        seen.append(("chain", heap.now(env), k))
+        if k < 3:
+            push(env._now, heap.Wake(None, lambda e, k=k: chain(e, k + 1)))       # same tick, after the rest
+            push(env._now + 5, heap.Wake(None, lambda e, k=k: chain(e, k + 10)))
+    for t in (0, 5, 5, 10, 20, 20):
+        env.timeout(t).callbacks.append(lambda e, t=t: seen.append(("timeout", heap.now(env), t)))
+    push(5, heap.Wake(None, chain))
+    push(20, heap.Wake(None, lambda e: seen.append(("at the stop tick", heap.now(env)))))
+
+
+def test_run_until_processes_what_env_run_processes_in_the_same_order():
+    """heap.run_until(env, t) = env.run(until=t): same events, order and clock; events at t itself wait
+    for the next run (the stop event is URGENT); it counts the events it ran."""
+    runs = []
+    for use_heap in (False, True):
+        env = simpy.Environment()
+        seen = []
+        _schedule_mix(env, seen)
+        counts = []
+        for until in (5, 20, 40):
+            if use_heap:
+                counts.append(heap.run_until(env, until))
+            else:
+                env.run(until=until)
+            seen.append(("stopped", env.now))
+        runs.append((seen, env.now, len(env._queue), counts))
+    (a, now_a, left_a, _), (b, now_b, left_b, counts) = runs
+    assert a == b and now_a == now_b == 40 and left_a == left_b
+    assert ("at the stop tick", 20) in a and a.index(("at the stop tick", 20)) > a.index(("stopped", 20))
+    assert sum(counts) == len([x for x in b if x[0] != "stopped"]) + 3 + 2     # + 3 stops, + 2 left by them
+
+
+def test_run_until_rejects_a_tick_not_ahead_and_raises_a_failed_event():
+    env = simpy.Environment()
+    heap.run_until(env, 3)
+    try:
+        heap.run_until(env, 3)
+    except ValueError:
+        pass
+    else:
+        raise AssertionError("run_until accepted a tick not ahead of now")
+    ev = simpy.Event(env)
+    ev.fail(RuntimeError("boom"))
+    try:
+        heap.run_until(env, 10)
+    except RuntimeError as e:
+        assert str(e) == "boom"
+    else:
+        raise AssertionError("a failed event did not crash the run")
