@@ -20,6 +20,10 @@ Rows (wall times are the best of ``--reps`` repetitions, in this process):
   the rest is the Executive, the interrupt and job code and SimPy.  Each share times the bare-equivalent
   figure gives that part's bare-equivalent events per simulated second (``bare_equiv_by_part``).  The
   wrappers cost about a microsecond per call, so the shares are estimates (within ~2 %), not a profile;
+- with ``--trains``: the cost of the cost-only periodic interrupt trains (DOWNRUPT, T4RUPT), measured as
+  the CPU time the descent saves when those two counters are not started (best of ``--reps``, alternated
+  with the full run; ``share_trains``): an upper bound on what folding them into the availability
+  function could save, since folding keeps their processor time and their collisions;
 - sweep throughput: runs per second of ``runner.run`` over 12 short (35-s) configs with a
   ``ProcessPoolExecutor`` of 1 and of 2 workers (pools warmed up first), and the 2-worker scaling
   efficiency (throughput ratio / 2; 1.0 is linear).
@@ -166,6 +170,31 @@ def shares(cfg):
     return {"dap": dap, "plant": plant, "rest": 1.0 - dap - plant}
 
 
+def trains_share(cfg, reps):
+    """1 - CPU(descent without the DOWNRUPT and T4RUPT counters) / CPU(descent): see the module doc."""
+    from executive.processor import Processor
+    start = Processor.start_periodic
+
+    def without(self, vector, period, first):
+        if vector in ("DOWN", "T4"):
+            return None
+        return start(self, vector, period, first)
+
+    full, bare = [], []
+    for _ in range(reps):
+        c = time.process_time()
+        runner.run(cfg)
+        full.append(time.process_time() - c)
+        Processor.start_periodic = without
+        try:
+            c = time.process_time()
+            runner.run(cfg)
+            bare.append(time.process_time() - c)
+        finally:
+            Processor.start_periodic = start
+    return 1.0 - min(bare) / min(full)
+
+
 def sweep_configs(n=12):
     return [runner.build_config("attitude-hold-rod", tloss=2 + 2 * i, duration_s=35.0) for i in range(n)]
 
@@ -186,6 +215,7 @@ def main(argv=None):
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--quick", action="store_true", help="skip the sweep rows")
+    ap.add_argument("--trains", action="store_true", help="also measure the cost of the DOWNRUPT and T4RUPT trains")
     a = ap.parse_args(argv)
     R = a.reps
     res = {"python": platform.python_version(), "simpy": simpy.__version__, "cpus": os.cpu_count()}
@@ -211,6 +241,9 @@ def main(argv=None):
     part = min((shares(cfg) for _ in range(R)), key=lambda d: d["rest"])
     res.update(share_dap=part["dap"], share_plant=part["plant"], share_rest=part["rest"])
     res["bare_equiv_by_part"] = {k: v * res["bare_equiv_events_per_sim_s"] for k, v in part.items()}
+    if a.trains:
+        res["share_trains"] = trains_share(cfg, max(R, 3))
+        res["bare_equiv_by_part"]["trains"] = res["share_trains"] * res["bare_equiv_events_per_sim_s"]
     res["emu_vs_bare_callback"] = res["emu_event_us"] / res["bare_callback_event_us"]
     res["emu_vs_bare_process"] = res["emu_event_us"] / res["bare_process_event_us"]
 
@@ -243,6 +276,11 @@ def main(argv=None):
         ("where the time goes (share of wall time)", f"DAP {res['share_dap'] * 100:.0f} %",
          f"plant {res['share_plant'] * 100:.0f} %, rest {res['share_rest'] * 100:.0f} % (Executive, rupt/job code, SimPy); "
          + ", ".join(f"{k} {v:.0f}" for k, v in res["bare_equiv_by_part"].items()) + " bare-equivalent events/sim-s"),
+    ]
+    if "share_trains" in res:
+        rows += [("DOWNRUPT + T4RUPT trains (not started)", f"{res['share_trains'] * 100:.1f} %",
+                  "of the descent's cpu: the most folding them could save")]
+    rows += [
         (f"descent {sim_s:.0f} s @10 %, tracing off", f"{off * 1000:.1f} ms",
          f"{res['realtime_factor_off']:.0f}x real time; cpu {CPU['off'] * 1000:.1f} ms"),
         (f"descent {sim_s:.0f} s @10 %, tracing on", f"{on * 1000:.1f} ms",
