@@ -20,6 +20,10 @@ Rows (wall times are the best of ``--reps`` repetitions, in this process):
   the rest is the Executive, the interrupt and job code and SimPy.  Each share times the bare-equivalent
   figure gives that part's bare-equivalent events per simulated second (``bare_equiv_by_part``).  The
   wrappers cost about a microsecond per call, so the shares are estimates (within ~2 %), not a profile;
+- the real DAP as a whole (``share_real_dap``): 1 - CPU(the same descent with ``options.attitude =
+  "approximation"``, the fixed-cost DAP and the former attitude plant) / CPU(the descent), best of
+  ``--reps``; ``bare_equiv_approx`` is that descent's bare-equivalent figure (what the real DAP adds:
+  its pass, the rigid body it flies, T6RUPT);
 - with ``--trains``: the cost of the cost-only periodic interrupt trains (DOWNRUPT, T4RUPT), measured as
   the CPU time the descent saves when those two counters are not started (best of ``--reps``, alternated
   with the full run; ``share_trains``): an upper bound on what folding them into the availability
@@ -241,6 +245,12 @@ def main(argv=None):
     part = min((shares(cfg) for _ in range(R)), key=lambda d: d["rest"])
     res.update(share_dap=part["dap"], share_plant=part["plant"], share_rest=part["rest"])
     res["bare_equiv_by_part"] = {k: v * res["bare_equiv_events_per_sim_s"] for k, v in part.items()}
+    cfg_approx = dict(cfg, options=dict(cfg["options"], attitude="approximation"))
+    runner.run(cfg_approx)
+    best(lambda: runner.run(cfg_approx), R, "approx")
+    res["descent_cpu_approx_s"] = CPU["approx"]
+    res["bare_equiv_approx"] = CPU["approx"] / sim_s / (res["bare_callback_event_cpu_us"] * 1e-6)
+    res["share_real_dap"] = 1.0 - CPU["approx"] / CPU["off"]
     if a.trains:
         res["share_trains"] = trains_share(cfg, max(R, 3))
         res["bare_equiv_by_part"]["trains"] = res["share_trains"] * res["bare_equiv_events_per_sim_s"]
@@ -277,6 +287,9 @@ def main(argv=None):
          f"plant {res['share_plant'] * 100:.0f} %, rest {res['share_rest'] * 100:.0f} % (Executive, rupt/job code, SimPy); "
          + ", ".join(f"{k} {v:.0f}" for k, v in res["bare_equiv_by_part"].items()) + " bare-equivalent events/sim-s"),
     ]
+    rows += [("same descent, approximation attitude model", f"{res['bare_equiv_approx']:.0f}",
+              f"bare-equivalent events/sim-s: the real DAP (pass, rigid body, T6) takes "
+              f"{res['share_real_dap'] * 100:.0f} % of the descent's cpu")]
     if "share_trains" in res:
         rows += [("DOWNRUPT + T4RUPT trains (not started)", f"{res['share_trains'] * 100:.1f} %",
                   "of the descent's cpu: the most folding them could save")]
