@@ -24,6 +24,11 @@ Rows (wall times are the best of ``--reps`` repetitions, in this process):
   "approximation"``, the fixed-cost DAP and the former attitude plant) / CPU(the descent), best of
   ``--reps``; ``bare_equiv_approx`` is that descent's bare-equivalent figure (what the real DAP adds:
   its pass, the rigid body it flies, T6RUPT);
+- the interrupt skeleton (``skeleton_bare_equiv_per_sim_s``): the Executive alone, no plant and no
+  flight code: one job that always has work, T5RUPT every 100 ms (a 300-tick front end and a 2,000-tick
+  jask), T4RUPT every 120 ms and DOWNRUPT every 20 ms as the cost-only handlers of the cost table, at
+  10 % constant TLOSS, 120 s in 1-s runs like the descent; its CPU per simulated second in bare callback
+  events (best of ``--reps``): the dispatcher's own floor under the descent's interrupt load;
 - with ``--trains``: the cost of the cost-only periodic interrupt trains (DOWNRUPT, T4RUPT), measured as
   the CPU time the descent saves when those two counters are not started (best of ``--reps``, alternated
   with the full run; ``share_trains``): an upper bound on what folding them into the availability
@@ -174,6 +179,36 @@ def shares(cfg):
     return {"dap": dap, "plant": plant, "rest": 1.0 - dap - plant}
 
 
+def skeleton():
+    """The interrupt skeleton (see the module doc); returns the machine's CPU totals."""
+    from executive import ops
+    from executive.machine import Machine
+    from executive.stealing import Constant
+
+    def busy(m, j):
+        while True:
+            yield ops.work(40_000)
+
+    def t5(m):
+        yield ops.work(300)
+        yield ops.JASK_OP
+        yield ops.work(2000)
+
+    m = Machine(Constant("0.1"), Trace(detail=False))
+    m.vectors["DOWN"] = m.costs.ticks("interrupts", "DOWNRUPT")
+    m.vectors["T4"] = m.costs.ticks("interrupts", "T4RUPT")
+    m.vectors["T5"] = t5
+    m.entries["BUSY"] = busy
+    m.start()
+    m.spawn(20, "BUSY", findvac=False)
+    m.start_periodic("T5", 102_400, 1000)
+    m.start_periodic("T4", 122_880, 3000)
+    m.start_periodic("DOWN", 20_480, 7000)
+    for s in range(1, 121):
+        m.run(s * 1_024_000)
+    return m.finish()
+
+
 def trains_share(cfg, reps):
     """1 - CPU(descent without the DOWNRUPT and T4RUPT counters) / CPU(descent): see the module doc."""
     from executive.processor import Processor
@@ -245,6 +280,10 @@ def main(argv=None):
     part = min((shares(cfg) for _ in range(R)), key=lambda d: d["rest"])
     res.update(share_dap=part["dap"], share_plant=part["plant"], share_rest=part["rest"])
     res["bare_equiv_by_part"] = {k: v * res["bare_equiv_events_per_sim_s"] for k, v in part.items()}
+    skeleton()
+    best(skeleton, R, "skeleton")
+    res["skeleton_cpu_s"] = CPU["skeleton"]
+    res["skeleton_bare_equiv_per_sim_s"] = CPU["skeleton"] / 120.0 / (res["bare_callback_event_cpu_us"] * 1e-6)
     cfg_approx = dict(cfg, options=dict(cfg["options"], attitude="approximation"))
     runner.run(cfg_approx)
     best(lambda: runner.run(cfg_approx), R, "approx")
@@ -287,6 +326,8 @@ def main(argv=None):
          f"plant {res['share_plant'] * 100:.0f} %, rest {res['share_rest'] * 100:.0f} % (Executive, rupt/job code, SimPy); "
          + ", ".join(f"{k} {v:.0f}" for k, v in res["bare_equiv_by_part"].items()) + " bare-equivalent events/sim-s"),
     ]
+    rows += [("interrupt skeleton (Executive alone)", f"{res['skeleton_bare_equiv_per_sim_s']:.0f}",
+              f"bare-equivalent events/sim-s; cpu {res['skeleton_cpu_s'] * 1000:.1f} ms for 120 s")]
     rows += [("same descent, approximation attitude model", f"{res['bare_equiv_approx']:.0f}",
               f"bare-equivalent events/sim-s: the real DAP (pass, rigid body, T6) takes "
               f"{res['share_real_dap'] * 100:.0f} % of the descent's cpu")]
