@@ -125,6 +125,7 @@ def count_events(cfg):
     r = runner.Run(cfg)
     if hasattr(r.m, "events_run"):                          # the machine counts the events it runs
         s = r.execute()
+        CPU["requests_inline"] = getattr(r.m, "requests_inline", 0)
         return r.m.events_run, s["sim_end_s"]
     env = r.m.env
     n = [0]
@@ -276,6 +277,7 @@ def main(argv=None):
                realtime_factor_off=sim_s / off, events=events, events_per_sim_s=events / sim_s,
                emu_event_us=off / events * 1e6, emu_event_cpu_us=CPU["off"] / events * 1e6)
     res["emu_vs_bare_callback_cpu"] = res["emu_event_cpu_us"] / res["bare_callback_event_cpu_us"]
+    res["requests_inline"] = CPU.get("requests_inline", 0)
     res["bare_equiv_events_per_sim_s"] = CPU["off"] / sim_s / (res["bare_callback_event_cpu_us"] * 1e-6)
     part = min((shares(cfg) for _ in range(R)), key=lambda d: d["rest"])
     res.update(share_dap=part["dap"], share_plant=part["plant"], share_rest=part["rest"])
@@ -319,7 +321,8 @@ def main(argv=None):
         ("emulator, tracing off", f"{res['emu_event_us']:.2f} us/event",
          f"{res['emu_vs_bare_callback']:.2f}x cb, {res['emu_vs_bare_process']:.2f}x proc; "
          f"cpu {res['emu_event_cpu_us']:.2f} us = {res['emu_vs_bare_callback_cpu']:.2f}x cb"),
-        ("events per simulated second", f"{res['events_per_sim_s']:.0f}", f"{events} in {sim_s:.1f} s"),
+        ("events per simulated second", f"{res['events_per_sim_s']:.0f}",
+         f"{events} in {sim_s:.1f} s; {res['requests_inline']} periodic requests handled without an event"),
         ("bare-equivalent events per simulated second", f"{res['bare_equiv_events_per_sim_s']:.0f}",
          "cpu per simulated second / bare callback event cpu (target 380)"),
         ("where the time goes (share of wall time)", f"DAP {res['share_dap'] * 100:.0f} %",

@@ -39,6 +39,7 @@ class Accounting:
         self._window_exec = 0
         self._window_period = 0
         self.events_run = 0                 # SimPy events processed by Processor.run (the benchmark reads it)
+        self.requests_inline = 0            # periodic requests handled without an event of their own (fire)
 
     def _spend(self, a) -> None:
         """Move the ticks ``a`` has used under its present name into the ledger."""

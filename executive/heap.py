@@ -16,6 +16,11 @@ pins:
 An event pushed here therefore runs exactly where ``env.timeout(delay, value)`` with one callback
 would have run it.  pyproject bounds SimPy to the 4.1 series for this reason.
 
+``queue_and_eids(env)`` hands the heap and its eid counter to the one hot path that keys an event
+before deciding whether to push it (``Processor.start_periodic``'s ``fire``: the next periodic request
+takes its key where the push would take it, and is pushed as ``key + (event,)`` only when it is not the
+very next event; otherwise it is handled at once, at its tick, and no event is made for it).
+
 ``run_until(env, until)`` is ``env.run(until)`` for an int ``until`` without SimPy's per-event
 ``step`` call: the same stop event (``URGENT`` at ``until``, scheduled exactly as ``run`` schedules
 it, and left on the heap afterwards as ``step`` leaves it), the same pops in the same order, the same
@@ -28,7 +33,7 @@ from heapq import heappop, heappush
 
 from simpy.events import URGENT, Event, EventPriority
 
-__all__ = ["NORMAL", "Wake", "push", "pusher", "now", "next_time", "run_until"]
+__all__ = ["NORMAL", "Wake", "push", "pusher", "now", "next_time", "queue_and_eids", "run_until"]
 
 NORMAL = 1
 """``simpy.events.NORMAL``: the priority with which ``env.timeout`` schedules."""
@@ -66,6 +71,11 @@ def push(env, t, event) -> None:
 def now(env) -> int:
     """The environment's current tick, read without the ``Environment.now`` property."""
     return env._now
+
+
+def queue_and_eids(env):
+    """``(env._queue, env._eid)``: SimPy's heap list and the counter its keys' eids come from."""
+    return env._queue, env._eid
 
 
 def next_time(env):

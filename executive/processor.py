@@ -20,10 +20,12 @@ activity's generator until it asks for processor time, then schedules the end of
 """
 from __future__ import annotations
 
+from heapq import heappush
+
 from . import heap
 from .clock import TICKS_PER_CS, time6_fire_tick
 from .activities import Activity, Restart
-from .heap import Wake
+from .heap import NORMAL, Wake
 from .ops import CHK, END, INH, JASK, PRIO, REL, SLEEP, W
 
 __all__ = ["Processor", "NEVER"]
@@ -301,48 +303,66 @@ class Processor:
         self._begin(self._top())
 
     def start_periodic(self, vector: str, period: int, first: int) -> None:
-        """A counter that requests ``vector`` every ``period`` ticks from tick ``first`` on."""
+        """A counter that requests ``vector`` every ``period`` ticks from tick ``first`` on.
+
+        With tracing off, a cost-only handler taken at once and accounted in one step is handled inline
+        (what ``request`` -> ``_go`` -> ``_take_interrupt`` do then), and when the next request of the
+        counter is then the very next event on the heap (by its full key, taken where its push would
+        take it) it is handled at once at its own tick instead of being queued (``requests_inline``
+        counts them): the same steps in the same order, one SimPy event fewer each."""
         env = self.env
-        push = self._push
+        queue, eid = heap.queue_and_eids(env)
         pnext = self._pnext
         vectors = self.vectors
         finish = self._finish
 
         def fire(ev, vector=vector, period=period):
-            if self.halted:
-                return
-            t = pnext[vector] = env._now + period
-            h = self._t3_at
-            for x in pnext.values():
-                if x < h:
-                    h = x
-            self._horizon = h
-            push(t, Wake(None, fire))
-            fn = vectors.get(vector)
-            if fn.__class__ is int and not self.pending and self.rupt is None and not self._detail:
-                # the common case of a cost-only handler (DOWNRUPT, T4RUPT) inline: what request() ->
-                # _go() -> _take_interrupt() do when it is taken at once and accounted in one step
-                top = self.jask or self.cur
-                if self.jask is not None or not top.inhint:
-                    self._charge()
-                    now = env._now
-                    if ((top.overhead or top.remaining > 0)
-                            and not (self.newjob > 0 and top is self.cur and top.kind == "JOB")
-                            and not (top is self.idle and self.newjob != -1)):
-                        t_end = finish(now, fn)
-                        queue = env._queue
-                        if not queue or t_end < queue[0][0]:
-                            self._fold_t = t_end
-                            folded = self._folded
-                            folded[vector] = folded.get(vector, 0) + fn
-                            self._schedule(top)
-                            return
-                    # taken, but not in one step: the general path (the charge above is not repeated:
-                    # _charge at the same tick adds nothing)
-                    self.pending.append(vector)
-                    self._go()
+            while True:
+                if self.halted:
                     return
-            self.request(vector)
+                t = pnext[vector] = env._now + period
+                h = self._t3_at
+                for x in pnext.values():
+                    if x < h:
+                        h = x
+                self._horizon = h
+                # the next request's heap key, taken where the explicit push takes it; the push itself
+                # waits until it is known whether that request is the very next event (below)
+                key = (t, NORMAL, next(eid))
+                fn = vectors.get(vector)
+                if fn.__class__ is int and not self.pending and self.rupt is None and not self._detail:
+                    # the common case of a cost-only handler (DOWNRUPT, T4RUPT) inline: what request() ->
+                    # _go() -> _take_interrupt() do when it is taken at once and accounted in one step
+                    top = self.jask or self.cur
+                    if self.jask is not None or not top.inhint:
+                        self._charge()
+                        now = env._now
+                        if ((top.overhead or top.remaining > 0)
+                                and not (self.newjob > 0 and top is self.cur and top.kind == "JOB")
+                                and not (top is self.idle and self.newjob != -1)):
+                            t_end = finish(now, fn)
+                            if t_end < t and (not queue or t_end < queue[0][0]):
+                                self._fold_t = t_end
+                                folded = self._folded
+                                folded[vector] = folded.get(vector, 0) + fn
+                                self._schedule(top)
+                                if queue and key < queue[0]:
+                                    # the next request is the next event: handled here, at its tick,
+                                    # exactly as its own event would be (no event is queued for it)
+                                    env._now = t
+                                    self.requests_inline += 1
+                                    continue
+                                heappush(queue, key + (Wake(None, fire),))
+                                return
+                        # taken, but not in one step: the general path (the charge above is not repeated:
+                        # _charge at the same tick adds nothing)
+                        heappush(queue, key + (Wake(None, fire),))
+                        self.pending.append(vector)
+                        self._go()
+                        return
+                heappush(queue, key + (Wake(None, fire),))
+                self.request(vector)
+                return
         ev = self.env.timeout(first - self.env._now)
         ev.callbacks.append(fire)
         pnext[vector] = first
