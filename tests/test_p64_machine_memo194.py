@@ -96,6 +96,7 @@ def test_all_seven_redesignations_a_worst():
         assert y["C"]["final_dpsi_mrad"] == 0.0, case
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_sweep_rows_carry_p64_timing_handover_and_p66(tmp_path):
     # apollo14-p64 with the attitude model these bounds were measured with (options.attitude =
     # "approximation"); the default LM131R1 DAP gives other yaw and load figures (module docstring)

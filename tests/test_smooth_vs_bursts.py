@@ -10,6 +10,8 @@ model, to one MCT per burst = 0.117 pp for the bursts model).  Measured (2026-12
 """
 from __future__ import annotations
 
+import pytest
+
 from fractions import Fraction
 
 from tloss import runner
@@ -71,6 +73,7 @@ def thresholds(run, grid, refine_step):
     return out
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_smooth_and_burst_thresholds_agree():
     c_om, c_1466 = thresholds(constant, [Fraction(p) for p in range(20, 41)], Fraction(1, 8))
     n_grid = sorted({round(Fraction(p) * PERIOD_TICKS / 1200) for p in range(20, 41)})

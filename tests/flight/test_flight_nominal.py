@@ -45,6 +45,7 @@ def test_hover_at_tloss_0():
     assert s10["cpu"]["idle"] == pytest.approx(IDLE_HOVER - 0.10, abs=0.01)
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_same_config_twice_gives_identical_summary_json():
     for args in (dict(), dict(scenario="tloss-ramp"), dict(scenario="restart-burst", seed=3),
                  dict(scenario="hover-lr-bypassed", program="EARLY-AUTO-P66", tloss=30.0)):

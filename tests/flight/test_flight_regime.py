@@ -27,6 +27,7 @@ def _hover(p, program="LM131R1", seed=None):
     return summary("hover-lr-bypassed", program=program, tloss=float(p), seed=seed)
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_thresholds_bracketed_at_constant_tloss():
     below, at = _hover(FIRST_OMISSION - 2), _hover(FIRST_OMISSION)
     assert below["p66"]["omissions"] == 0 and below["alarms"] == []

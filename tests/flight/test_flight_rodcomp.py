@@ -15,6 +15,7 @@ from flight_runs import codes, summary
 NOMINAL_STEP_HOVER = 1.2
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 @pytest.mark.parametrize("p", [0, 20, 26, 30, 34, 40, 46, 50])
 def test_lm131r1_rodcomp_exclusive(p):
     for scenario in ("hover-lr-bypassed", "apollo13-p66"):
@@ -32,6 +33,7 @@ def test_lm131r1_rodcomp_exclusive_all_levels_and_seeds():
         assert summary("hover-lr-bypassed", program="LUMINARY210", tloss=float(p))["rodcomp_max_concurrency"] <= 1
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_nominal_throttle_steps():
     for prog in ("LM131R1", "EARLY-AUTO-P66", "LUMINARY131", "LUMINARY210"):
         for p in (0, 24):
@@ -41,6 +43,7 @@ def test_nominal_throttle_steps():
     assert summary("apollo13-p66")["throttle"]["max_step_pct"] == pytest.approx(0.6, abs=0.3)
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_early_auto_p66_interleaves_in_rodcomp_and_throttle_jumps():
     early = summary("hover-lr-bypassed", program="EARLY-AUTO-P66", tloss=26.0)
     r1 = summary("hover-lr-bypassed", program="LM131R1", tloss=26.0)
@@ -56,6 +59,7 @@ def test_early_auto_p66_interleaves_in_rodcomp_and_throttle_jumps():
         assert s["rodcomp_max_concurrency"] >= 2 and s["throttle"]["max_step_pct"] > 40.0
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_early_auto_p66_never_omits():
     for p in (20, 30, 40, 50):
         s = summary("hover-lr-bypassed", program="EARLY-AUTO-P66", tloss=float(p))

@@ -51,6 +51,7 @@ def check_rule(records):
 profiles = st.lists(st.tuples(st.floats(0.0, 60.0), st.floats(0.0, 58.0)), min_size=1, max_size=5)
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 @settings(max_examples=examples(12), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(points=profiles, seed=st.integers(0, 5))
 def test_01466_rule_on_random_profiles(points, seed):
@@ -63,6 +64,7 @@ def test_01466_rule_on_random_profiles(points, seed):
     assert om == s["p66"]["omissions"]
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_01466_rule_on_known_traces():
     # the ramp and a constant level that mixes silent and alarming omissions, restarts included
     tot_om = tot_al = 0

@@ -102,6 +102,7 @@ def test_listings(capsys, fake):
     assert rc == 0 and [l.split()[0] for l in out.splitlines()] == ["LM131R1", "LUMINARY131"]
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_sweep_cli_serial_resume_and_refusal(capsys, fake, tmp_path):
     d = str(tmp_path / "s")
     rc, out, err = run_cli(capsys, "sweep", "--tloss", "0:60:10", "--executor", "serial", "--out", d,

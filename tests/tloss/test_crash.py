@@ -1,3 +1,4 @@
+import pytest
 import json
 import os
 import signal
@@ -74,6 +75,7 @@ sys.exit(cli.main(["sweep", "--tloss", "0:60:1", "--executor", "serial", "--out"
 """
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_ctrl_c_exits_130_and_resumes(tmp_path):
     out = str(tmp_path / "s")
     proc = subprocess.Popen([sys.executable, "-c", CLI_SCRIPT.format(here=HERE, out=out)],

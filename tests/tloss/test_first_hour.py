@@ -274,6 +274,7 @@ def test_sweep_says_its_constants_replace_a_profile(capsys, tmp_path):
     assert rc == 0 and "note: --tloss 10 replaces the scenario's own TLOSS model" in err
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_timeline_title_names_a_profile_by_its_points_not_only_its_peak(tmp_path):
     """tloss-ramp's TLOSS climbs from 0 to 60 % over 150 s: at 40 s the title must not say 'TLOSS 60 %'
     as if it were constant."""

@@ -73,6 +73,7 @@ def test_resume_refuses_changed_config(tmp_path):
     assert (tmp_path / "manifest.json").read_text() == before
 
 
+@pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
 def test_resume_after_crash_no_redo_no_duplicates(tmp_path):
     p = plan()
     d = tmp_path / "s"
