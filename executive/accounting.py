@@ -16,6 +16,8 @@ Levels: 0 stolen, 1 interrupt (a waitlist task is ``TASK:<name>`` inside T3RUPT)
 """
 from __future__ import annotations
 
+from collections import defaultdict
+
 from .heap import Wake
 
 __all__ = ["Accounting", "LEVEL_NAMES"]
@@ -30,8 +32,8 @@ class Accounting:
     __slots__ = ()
 
     def _init_accounting(self) -> None:
-        self._ledger: dict[tuple[int, str], int] = {}
-        self._folded: dict[str, int] = {}       # ticks of cost-only interrupts accounted in one step, by vector
+        self._ledger: defaultdict[tuple[int, str], int] = defaultdict(int)
+        self._folded: defaultdict[str, int] = defaultdict(int)   # ticks of cost-only interrupts accounted in one step, by vector
         self.exec_ticks = 0                 # Executive overhead, all run
         self._window_start = 0
         self._window_p = 0                  # P(t) at the window's start
@@ -47,8 +49,7 @@ class Accounting:
         if used:
             a.used = 0
             key = (a.level, a.name)
-            ledger = self._ledger
-            ledger[key] = ledger.get(key, 0) + used
+            self._ledger[key] += used
 
     def _spend_all(self) -> None:
         """Spend every live activity's ticks (at a window's end, a restart, the end of the run)."""
@@ -79,8 +80,8 @@ class Accounting:
         ledger = self._ledger
         for vector, ticks in self._folded.items():
             key = (1, "RUPT:" + vector)
-            ledger[key] = ledger.get(key, 0) + ticks
-        self._folded = {}
+            ledger[key] += ticks
+        self._folded = defaultdict(int)
         now = self.env._now
         p = self._P(now)
         start = self._window_start
@@ -91,7 +92,7 @@ class Accounting:
         for level, name, ticks in sorted(rows):
             if ticks:
                 self.trace.emit(now, "cpu", name, level, ticks, start, now)
-        self._ledger = {}
+        self._ledger = defaultdict(int)
         self._window_start = now
         self._window_p = p
         self._window_idle = self.idle_ticks

@@ -260,8 +260,7 @@ class Processor:
                             self._hold_last = label
                         tr.emit(t_end, "rupt_end", v, v)
                     self._fold_t = t_end
-                    folded = self._folded
-                    folded[v] = folded.get(v, 0) + fn
+                    self._folded[v] += fn
                     return
             r = Activity("RUPT", "RUPT:" + v, None, 1)
             r.remaining = fn
@@ -343,8 +342,7 @@ class Processor:
                             t_end = finish(now, fn)
                             if t_end < t and (not queue or t_end < queue[0][0]):
                                 self._fold_t = t_end
-                                folded = self._folded
-                                folded[vector] = folded.get(vector, 0) + fn
+                                self._folded[vector] += fn
                                 self._schedule(top)
                                 if queue and key < queue[0]:
                                     # the next request is the next event: handled here, at its tick,
