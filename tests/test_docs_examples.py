@@ -140,14 +140,23 @@ def workdir(tmp_path_factory):
     return d, env
 
 
+GROUPS: dict[str, list[str]] = {}
+for _where, _example in ALL:
+    GROUPS.setdefault(_where, []).append(_example)
+"""The examples of each README / --help, in their order: a later example may use what an earlier one
+wrote (`tloss sweep --out s1 --resume` after the sweep into s1), so one test runs them all, in one
+directory, in one process (test processes do not share a module fixture's directory)."""
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("where,example", ALL, ids=[f"{w}: {c}" for w, c in ALL])
-def test_example_runs(workdir, where, example):
+@pytest.mark.parametrize("where", list(GROUPS), ids=list(GROUPS))
+def test_examples_run(workdir, where):
     base, env = workdir
     work = base / re.sub(r"[^A-Za-z0-9]+", "-", where)       # one directory per README / --help
     work.mkdir(exist_ok=True)
-    r = subprocess.run(["bash", "-o", "pipefail", "-c", example], cwd=work, env=env, capture_output=True,
-                       text=True, timeout=600, stdin=subprocess.DEVNULL)
-    assert r.returncode == 0, f"{where}: {example!r} exit {r.returncode}\n{r.stderr[-2000:]}"
-    assert "error" not in r.stderr.lower(), f"{where}: {example!r}\n{r.stderr[-2000:]}"
-    assert "Traceback" not in r.stderr
+    for example in GROUPS[where]:
+        r = subprocess.run(["bash", "-o", "pipefail", "-c", example], cwd=work, env=env, capture_output=True,
+                           text=True, timeout=600, stdin=subprocess.DEVNULL)
+        assert r.returncode == 0, f"{where}: {example!r} exit {r.returncode}\n{r.stderr[-2000:]}"
+        assert "error" not in r.stderr.lower(), f"{where}: {example!r}\n{r.stderr[-2000:]}"
+        assert "Traceback" not in r.stderr
