@@ -97,6 +97,16 @@ def regodsp(m, job, fp, noun: str, cost: str | None = None):
     yield ops.END_OP
 
 
+def _wake_previous(m, fp):
+    """OKTOPLAY's WITCHONE: wake the NVSUBUSY sleeper, or else the ENDIDLE one (a flashing display)."""
+    old = fp.pinball.take_sleeper()
+    if old is None:
+        old = fp.flashing.take_over()
+    if old is not None:
+        yield from m.jobwake(old)
+        yield ops.REL_OP
+
+
 def _in_job_busy(m, job, fp):
     """A display inside its caller's job (REFLASH, REGODSP: GOFLASH2 -> MAKEPLAY) while the DSKY is busy
     or a job sleeps in NVSUBUSY: OKTOPLAY's WITCHONE wakes the NVSUBUSY sleeper (or else the ENDIDLE one,
@@ -104,12 +114,7 @@ def _in_job_busy(m, job, fp):
     (and its VAC, unless the revision has VACRLEAS).  True: RELDSP woke it, the display goes on; False:
     the next display job woke it into ENDOFJOB."""
     pin = fp.pinball
-    old = pin.take_sleeper()
-    if old is None:
-        old = fp.flashing.take_over()
-    if old is not None:
-        yield from m.jobwake(old)
-        yield ops.REL_OP
+    yield from _wake_previous(m, fp)
     while pin.busy():
         if fp.feat["vacrleas"]:
             m.vacrleas(job)
@@ -168,12 +173,7 @@ def makeflash(m, job, fp, noun: str, on_proceed, cost: str | None = None):
     user_prio = job.prio                         # MAKEPLAY: USERPRIO := PRIORITY MASK PRIO37
     yield ops.prio(0o33)
     pin = fp.pinball
-    old = pin.take_sleeper()
-    if old is None:
-        old = fp.flashing.take_over()
-    if old is not None:
-        yield from m.jobwake(old)
-        yield ops.REL_OP
+    yield from _wake_previous(m, fp)
     while pin.busy():
         yield m.w("jobs", "MAKEPLAY_BUSY")
         yield ops.sleep(pin.sleep(job.id))

@@ -212,30 +212,9 @@ def run_atlas(plan: AtlasPlan, out_dir: str, *, executor: str = "dask", jobs: in
               progress=None, announce=None, warn=None) -> AtlasOutcome:
     """Run (or finish, with `resume`) the atlas into `out_dir`; see the module's docstring."""
     t0 = time.perf_counter()
-    created = not os.path.exists(out_dir)
-    try:
-        os.makedirs(out_dir, exist_ok=True)
-    except OSError as e:
-        raise InputError(f"cannot create output directory {out_dir}: {e.strerror or e}") from None
-    if not os.access(out_dir, os.W_OK | os.X_OK):
-        raise InputError(f"output directory {out_dir} is not writable")
-    lock_path = os.path.join(out_dir, ".lock")
-    new_lock = not os.path.exists(lock_path)
-    lock = sweep._lock(out_dir)
-    try:
-        return _run_locked(plan, out_dir, executor=executor, jobs=jobs, scheduler=scheduler, resume=resume,
-                           batch=batch, progress=progress, announce=announce, warn=warn, t0=t0)
-    except BaseException:
-        if new_lock and os.listdir(out_dir) == [".lock"]:   # nothing written: leave nothing behind
-            try:
-                os.unlink(lock_path)
-                if created:
-                    os.rmdir(out_dir)
-            except OSError:
-                pass
-        raise
-    finally:
-        os.close(lock)
+    return sweep.in_locked_dir(out_dir, lambda: _run_locked(
+        plan, out_dir, executor=executor, jobs=jobs, scheduler=scheduler, resume=resume, batch=batch,
+        progress=progress, announce=announce, warn=warn, t0=t0))
 
 
 def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, progress, announce, warn, t0):

@@ -18,8 +18,6 @@ plant) uses on the downrange velocity.
 """
 from __future__ import annotations
 
-import math
-
 from executive.trace import Trace
 
 from . import runner
@@ -116,11 +114,7 @@ def study(duration_s: float = DURATION_S) -> dict:
 
 def plot(results: list, path) -> list:
     """CDUY against time for each case (matplotlib, Agg), to ``path`` (tloss.plot.targets naming)."""
-    import os
-
-    from .atomic import atomic_path
-    from .errors import InputError
-    from .plot import targets
+    from .plot import save_figure, targets
 
     all_targets = targets(path)
     import matplotlib
@@ -138,16 +132,7 @@ def plot(results: list, path) -> list:
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
         fig.tight_layout()
-        written = []
-        for target, kind in all_targets:
-            d = os.path.dirname(os.path.abspath(target))
-            if not os.path.isdir(d):
-                plt.close(fig)
-                raise InputError(f"--plot: directory {d} does not exist")
-            meta = {"Date": None} if kind == "svg" else ({"CreationDate": None} if kind == "pdf" else {})
-            with atomic_path(target) as tmp:
-                with open(tmp, "wb") as f:
-                    fig.savefig(f, format=kind, metadata=meta)
-            written.append(target)
-        plt.close(fig)
-    return written
+        try:
+            return save_figure(fig, all_targets)
+        finally:
+            plt.close(fig)

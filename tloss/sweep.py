@@ -461,6 +461,15 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
     `announce(todo, done, workers)`: called once the inputs are accepted and the runs start.
     """
     t0 = time.perf_counter()
+    return in_locked_dir(out_dir, lambda: _run_locked(
+        plan, out_dir, executor=executor, jobs=jobs, scheduler=scheduler, resume=resume, batch=batch,
+        runner=runner, progress=progress, plot_files=plot_files, announce=announce, warn=warn, t0=t0))
+
+
+def in_locked_dir(out_dir: str, body):
+    """Create ``out_dir`` if needed, hold its lock while ``body()`` runs, and return what it returns.
+    A body that fails before writing anything (e.g. an unreachable Dask scheduler) leaves nothing
+    behind: not a directory holding only the lock.  Sweeps and atlases both run this way."""
     created = not os.path.exists(out_dir)
     try:
         os.makedirs(out_dir, exist_ok=True)
@@ -472,12 +481,8 @@ def run_sweep(plan: Plan, out_dir: str, *, executor: str = "process", jobs: int 
     new_lock = not os.path.exists(lock_path)
     lock = _lock(out_dir)
     try:
-        return _run_locked(plan, out_dir, executor=executor, jobs=jobs, scheduler=scheduler,
-                           resume=resume, batch=batch, runner=runner, progress=progress,
-                           plot_files=plot_files, announce=announce, warn=warn, t0=t0)
+        return body()
     except BaseException:
-        # a sweep that failed before writing anything (e.g. an unreachable Dask scheduler) leaves
-        # nothing behind: not a directory holding only the lock
         if new_lock and os.listdir(out_dir) == [".lock"]:
             try:
                 os.unlink(lock_path)
