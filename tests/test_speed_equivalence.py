@@ -30,6 +30,11 @@ History of regenerations (each with the reason, and what was shown to stay the s
   restart_bursts' one entry (31202 at 10.015973 s) gained ``program`` "P66" and ``holders`` (its eight
   core sets and one VAC), a13_sources' two 01466 entries ``program`` "P66" (no holders: not a pool
   alarm); hold_rod_const10 and ramp_profile (no alarm) are byte-identical.
+- 2026-12-22 (issue 13, the summary's ``phases``): every summary gained ``phases`` (``[{program, t_s}]``,
+  the changes of MODREG read from the ``program`` records: P64 at 0 s, then P66 at the first pass
+  (STARTP66, 2.41-2.82 s) in all four cases); the
+  traces and every other summary field are unchanged (the old summaries equal the new ones with the key
+  removed).
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).

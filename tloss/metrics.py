@@ -78,6 +78,7 @@ class _Tally:
         self.p64_yaw: list[tuple] = []
         self.piptime_s = None
         self.program = None                        # the last program record's name (MODREG), for alarms
+        self.phases: list[dict] = []               # [{program, t_s}] at each change of program
         self.holders = None                        # (tick, code, holders dict) of a holders record not yet used
         self.dap = _DapTally()
 
@@ -125,6 +126,10 @@ class _Tally:
             self.first_1466 = _s(tick)
 
     def program_(self, tick, name, data):
+        """NEWMODEX (jobs.program.FlightProgram.newmode): the run's phases are the changes of MODREG; a
+        record that repeats the program in force (a restart re-entering it) is not a new phase."""
+        if name != self.program:
+            self.phases.append({"program": name, "t_s": round(_s(tick), 6)})
         self.program = name
 
     def holders_(self, tick, name, data):
@@ -204,6 +209,7 @@ class _Tally:
             "p66": {"servicer_passes": self.tests, "omissions": self.omissions, "throttlings": self.throttlings,
                     "lateness_s": {"max": max(self.late) if self.late else None, "mean": _mean(self.late)},
                     "first_omission_s": self.first_omission, "first_01466_s": self.first_1466},
+            "phases": self.phases,
             "alarms": self.alarms,
             "restarts": self.restarts,
             "rodcomp_max_concurrency": self.rod_max,

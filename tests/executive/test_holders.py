@@ -140,3 +140,48 @@ def test_a_holders_record_at_another_tick_or_code_is_not_given_to_the_alarm():
             (8, "alarm", "31202", ("BAILOUT", 0o31202, 0, 0o31202))]
     al = summarize(recs)["alarms"]
     assert [("holders" in a, a["program"]) for a in al] == [(False, None), (False, "P66"), (True, "P66")]
+
+
+def test_novac_finding_no_core_set_with_vacs_free_gives_01202_on_luminary099():
+    """NOVAC (EXECUTIVE p.1106 NOVAC -> NEXTCORE): a core set is all it needs; with every core set taken
+    and four of the five VAC areas free, NEXTCORE finds none and BAILOUT 1202 follows.  Eight NOVAC jobs
+    take the eight core sets (ids 1..8, sets 0..7); only the first FINDVAC job's VAC1 is in use."""
+    m, tr = make(detail=False, V=_work, N=_work)
+    m.codes = machine_constants()["alarms_4digit"]     # the LUMINARY099 alarm table
+    m.spawn(0o20, "V")                                   # set 0, VAC1, id 1
+    for _ in range(7):
+        m.spawn(0o20, "N", findvac=False)                # sets 1..7, ids 2..8
+    assert _records_from(tr, "alarm") == []
+    assert m.spawn(0o30, "N", findvac=False) is None      # the ninth job: no core set, VAC2..VAC5 free
+    (hold,) = _records_from(tr, "holders")
+    assert hold[2] == "01202" and len(hold[3][0]) == 8 and hold[3][1] == ((1, 1),)
+    (alarm,) = _records_from(tr, "alarm")
+    assert alarm[2] == "01202" and alarm[3][0] == "BAILOUT"
+    (a,) = summarize(tr.records)["alarms"]
+    assert a["code"] == "01202" and [v["vac"] for v in a["holders"]["vacs"]] == [1]
+
+
+def test_phases_are_the_changes_of_program():
+    """The summary's ``phases``: one entry per change of MODREG (``program`` records); the same program
+    recorded again (a restart re-entering it) is not a new phase."""
+    S = 1_024_000
+    recs = [(0, "program", "P63", (-1, 63)),
+            (506 * S, "program", "P64", (4, 64)),
+            (520 * S, "program", "P64", (9, 64)),
+            (615 * S + S // 4, "program", "P66", (12, 66))]
+    s = summarize(recs)
+    assert s["phases"] == [{"program": "P63", "t_s": 0.0}, {"program": "P64", "t_s": 506.0},
+                           {"program": "P66", "t_s": 615.25}]
+    assert summarize([])["phases"] == []
+
+
+def test_human_summary_names_the_programs_in_order():
+    from tloss.cli.summary import human_summary
+
+    text = human_summary({"scenario": "x", "program": "LUMINARY099", "tloss_percent": 0.0, "seed": 1,
+                          "sim_end_s": 700.0, "phases": [{"program": "P63", "t_s": 0.0},
+                                                         {"program": "P64", "t_s": 506.04}]})
+    assert "programs: P63 from 0 s, P64 from 506 s\n" in text
+    one = human_summary({"scenario": "x", "program": "LM131R1", "tloss_percent": 0.0, "seed": 1,
+                         "sim_end_s": 30.0, "phases": [{"program": "P66", "t_s": 0.0}]})
+    assert "programs:" not in one                 # a run in one program says nothing of it

@@ -66,6 +66,10 @@ def human_summary(s: dict, lateness_test: bool | None = None) -> str:
             s66 += (f"; lateness (2LATE466 test, TIME - PIPTIME) max {_num(lat.get('max'))} s, "
                     f"mean {_num(lat.get('mean'))} s")
         lines.append(s66)
+    phases = g("phases") or []
+    if len(phases) > 1:
+        lines.append("programs: " + ", ".join(f"{ph['program']} from {_num(ph['t_s'], 1, strip=True)} s"
+                                              for ph in phases))
     lines += _alarm_line(g("alarms") or [])
     lines.append(f"restarts: {g('restarts')}; most jobs in RODCOMP at once: {g('rodcomp_max_concurrency')}")
     td = g("touchdown")
