@@ -52,10 +52,15 @@ def help_examples() -> list[tuple[str, str]]:
     from tloss.cli import build_parser
 
     top = build_parser()
-    parsers = [("tloss", top)]
-    for action in top._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            parsers += [(f"tloss {name}", p) for name, p in action.choices.items()]
+    parsers = []
+
+    def walk(name, parser):                       # every sub-command, nested ones (tloss study atlas) too
+        parsers.append((name, parser))
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for sub, p in action.choices.items():
+                    walk(f"{name} {sub}", p)
+    walk("tloss", top)
     out = []
     for name, p in parsers:
         lines = (p.epilog or "").splitlines()
@@ -98,7 +103,8 @@ def test_examples_are_found():
     helps = help_examples()
     named = {n for n, _ in helps}
     assert {"tloss", "tloss run", "tloss sweep", "tloss timeline", "tloss scenarios", "tloss programs",
-            "tloss check"} <= named, named
+            "tloss check", "tloss study", "tloss study atlas", "tloss study memo143",
+            "tloss study apollo11"} <= named, named
     # the examples issue 12 found failing are gone
     every = [c for _, c in ALL]
     for gone in ("tloss timeline --tloss 30 --from 60 --to 70 --format text",

@@ -9,7 +9,7 @@ import sys
 from ..errors import InputError
 from .common import Formatter, Parser, _dump, _int, _out, _pos_int, _sets, add_set_option
 
-__all__ = ['ATLAS_DEFAULTS', 'cmd_study_atlas', 'cmd_study']
+__all__ = ['ATLAS_DEFAULTS', 'cmd_study_atlas', 'cmd_study', 'cmd_study_apollo11']
 
 
 def _names(s: str) -> list[str]:
@@ -116,13 +116,15 @@ def cmd_study_atlas(args) -> int:
 def _add_study(sub) -> None:
     """`tloss study STUDY`: named studies, one sub-command each (``_add_study_atlas``,
     ``_add_study_memo143``)."""
-    st = sub.add_parser("study", help="named studies: atlas (TLOSS at scale, on Dask), memo143",
+    st = sub.add_parser("study", help="named studies: atlas (TLOSS at scale, on Dask), memo143, apollo11",
                         formatter_class=Formatter,
                         description="Named studies, one sub-command each: atlas (every revision x scenario x TLOSS\n"
                                     "level x onset phase, many sweeps run as one resumable command on Dask) and\n"
                                     "memo143 (Luminary Memo 143's automatic-P66 oscillation on the machine).",
                         epilog="examples:\n"
                                "  tloss study memo143 --json\n"
+                               "  tloss study apollo11 --scenario apollo11-hover-v16n68 --max-tloss 20 --step 10 "
+                               "--variants flight,radar-bypassed --set scenario.duration_s=20\n"
                                "  tloss study atlas --revisions LM131R1 --scenarios hover-lr-bypassed --max-tloss 40 "
                                "--step 20 --phases 2 --set scenario.duration_s=10 --jobs 2 --out atlas1\n\n"
                                "`tloss study atlas --help` and `tloss study memo143 --help` say more.")
@@ -130,6 +132,7 @@ def _add_study(sub) -> None:
     studies.required = True
     _add_study_atlas(studies)
     _add_study_memo143(studies)
+    _add_study_apollo11(studies)
 
 
 def _add_study_atlas(study_subparsers) -> None:
@@ -146,10 +149,9 @@ def _add_study_atlas(study_subparsers) -> None:
         epilog="examples:\n"
                "  tloss study atlas --revisions LM131R1 --scenarios hover-lr-bypassed --max-tloss 40 --step 10 "
                "--phases 2 --set scenario.duration_s=20 --out a1\n"
-               "  tloss study atlas --out a1 --resume            (finish an interrupted atlas)\n"
-               "  tloss study atlas --scheduler tcp://HOST:8786 --out atlas   (the full atlas on a running cluster)\n"
-               "  tloss study atlas --revisions LM131R1,LUMINARY131 --scenarios hover-lr-bypassed --step 1 "
-               "--max-tloss 40 --phases 4")
+               "  tloss study atlas --out a1 --resume            (finish an interrupted atlas)\n\n"
+               "The whole atlas on a running Dask cluster: tloss study atlas --scheduler tcp://HOST:8786 --out atlas\n"
+               "(HOST the scheduler's address; about 40,000 runs, hours on two cores).")
     a.add_argument("--revisions", metavar="LIST", type=_names,
                    help="comma list of program revisions (default: every one, see `tloss programs`)")
     a.add_argument("--scenarios", metavar="LIST", type=_names,
@@ -217,4 +219,58 @@ def cmd_study(args) -> int:
         lines.append(f"  {c['case']:<10} thrust {c['thrust_n'] / 1000:.1f} kN, k {c['k']:.2f}: period "
                      f"{r1(c['period_s'], ' s')}, growth {r1(c['growth_pct_per_cycle'], ' %')} per cycle")
     _out("\n".join(lines) + "\n")
+    return 0
+
+
+def _add_study_apollo11(study_subparsers) -> None:
+    from ..apollo11 import DEFAULT_SCENARIO, VARIANTS
+
+    st = study_subparsers.add_parser(
+        "apollo11", help="Apollo 11's descent under TLOSS, with and without V16N68 and the radar's loads",
+        formatter_class=Formatter,
+        description="The Apollo 11 descent (Luminary 099) at constant TLOSS levels (in place of the scenario's\n"
+                    "own model, e.g. the RR-CDU counters), in variants that switch one load off at a time:\n"
+                    + "".join(f"  {k}: {v}\n" for k, v in VARIANTS.items()) +
+                    "For each run: the first alarm (code, time, program), every alarm, the programs flown, and the\n"
+                    "work in P63 before and after the landing radar's velocity reads begin (from the trace's\n"
+                    "CPU ledger; tloss/apollo11.py).",
+        epilog="examples:\n"
+               "  tloss study apollo11 --scenario apollo11-hover-v16n68 --max-tloss 20 --step 10 "
+               "--variants flight,radar-bypassed --set scenario.duration_s=20\n"
+               "  tloss study apollo11 --scenario apollo11-hover-v16n68 --max-tloss 30 --step 30 --variants flight "
+               "--set scenario.duration_s=30 --json\n\n"
+               f"The whole study (every variant, 0-25 %% in 1 %% steps on {DEFAULT_SCENARIO}, 130 runs of the\n"
+               "full descent, minutes on two cores): tloss study apollo11 --jobs 2")
+    st.add_argument("--scenario", default=DEFAULT_SCENARIO, help=f"scenario (default {DEFAULT_SCENARIO})")
+    st.add_argument("--max-tloss", metavar="PERCENT", type=_decimal, dest="max_tloss", default=None,
+                    help="highest TLOSS level, %% (default 25)")
+    st.add_argument("--step", metavar="PERCENT", type=_decimal, default=None, help="TLOSS step, %% (default 1)")
+    st.add_argument("--variants", metavar="LIST", type=_names,
+                    help="comma list of variants (default: all of them)")
+    st.add_argument("--seed", metavar="N", type=_int, help="the seed (default: the scenario's)")
+    add_set_option(st)
+    st.add_argument("--jobs", metavar="N", type=_pos_int, help="processes (default: CPU count)")
+    st.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
+    st.set_defaults(func=cmd_study_apollo11)
+
+
+def cmd_study_apollo11(args) -> int:
+    """`tloss study apollo11` (tloss.apollo11)."""
+    from decimal import Decimal
+
+    from .. import apollo11
+
+    top = args.max_tloss if args.max_tloss is not None else Decimal(25)
+    step = args.step if args.step is not None else Decimal(1)
+    if top >= 100:
+        raise InputError(f"--max-tloss {top} must be below 100")
+    n = int(top / step)
+    levels = [str(step * k) for k in range(n + 1)]
+    jobs = args.jobs or apollo11.default_jobs()
+    res = apollo11.study(args.scenario, levels=levels, variants=args.variants, sets=_sets(args),
+                         seed=args.seed, jobs=jobs)
+    if args.json:
+        _out(_dump(res) + "\n")
+    else:
+        _out(apollo11.table(res))
     return 0
