@@ -36,7 +36,7 @@ from .errors import InputError
 from .metrics import level_word
 
 __all__ = ["VARIANTS", "DEFAULT_SCENARIO", "LRV_JOB", "variant_config", "measure", "run_one", "study",
-           "table"]
+           "table", "plot"]
 
 DEFAULT_SCENARIO = "apollo11-pdi"
 LRV_JOB = "LRVJOB"
@@ -222,6 +222,53 @@ def table(result: dict) -> str:
         lines.append(f"{lv:<9g}" + "".join(cells))
     lines += ["", "Variants: " + "; ".join(f"{v}: {VARIANTS[v]}" for v in variants)]
     return "\n".join(lines) + "\n"
+
+
+def plot(result: dict, path) -> list:
+    """Two panels against TLOSS, one line per variant: the first alarm's time (no point: no alarm), and
+    the work in P63 before (solid) and after (dashed) the velocity reads begin.  matplotlib (Agg), to
+    ``path`` (tloss.plot.targets naming); returns the files written."""
+    from .plot import save_figure, targets
+
+    all_targets = targets(path)
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    by = {(r["variant"], r["tloss_percent"]): r for r in result["rows"]}
+    levels = result["levels"]
+    with matplotlib.rc_context({"svg.hashsalt": "lgc-tloss", "font.size": 9}):
+        fig, (top, low) = plt.subplots(2, 1, figsize=(8, 7), dpi=100, sharex=True)
+        for k, v in enumerate(result["variants"]):
+            color = f"C{k}"
+            xs, ts = [], []
+            for lv in levels:
+                a = (by.get((v, lv)) or {}).get("first_alarm")
+                if a is not None:
+                    xs.append(lv)
+                    ts.append(a["t_s"])
+            top.plot(xs, ts, "o-", color=color, label=v, markersize=3, linewidth=0.9)
+            for key, style in (("before_velocity_reads", "-"), ("after_velocity_reads", "--")):
+                ys = []
+                for lv in levels:
+                    p = ((by.get((v, lv)) or {}).get("p63") or {}).get(key)
+                    ys.append(float("nan") if p is None else 100 * p["work"])
+                low.plot(levels, ys, style, color=color, linewidth=0.9,
+                         label=v if key == "before_velocity_reads" else None)
+        top.set_ylabel("first alarm (s from the start)")
+        top.set_title(f"{result['scenario']}: the first alarm and the P63 load against TLOSS")
+        top.legend(fontsize=7)
+        top.grid(alpha=0.3)
+        low.set_xlabel("TLOSS (%)")
+        low.set_ylabel("work in P63 (% of a 2-s cycle)\nsolid: before, dashed: after LRVJOB starts")
+        low.legend(fontsize=7)
+        low.grid(alpha=0.3)
+        fig.tight_layout()
+        try:
+            return save_figure(fig, all_targets)
+        finally:
+            plt.close(fig)
 
 
 def default_jobs() -> int:

@@ -102,3 +102,17 @@ def test_cli_json_and_bad_input(capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "unknown variant 'nope'" in err[0]
     assert main(["study", "apollo11", "--scenario", "no-such-scenario"]) == 2
+
+
+def test_plot_writes_the_files_and_svg_is_deterministic(tmp_path):
+    row = {"variant": "flight", "tloss_percent": 15.0, "first_alarm": {"code": "01202", "t_s": 316.0, "program": "P63"},
+           "alarms": [], "lrv_start_s": 336.0,
+           "p63": {"before_velocity_reads": {"cycles": 3, "work": 0.8, "stolen": 0.15, "idle": 0.05},
+                   "after_velocity_reads": None}}
+    res = {"scenario": "x", "levels": [0.0, 15.0], "variants": ["flight"],
+           "rows": [dict(row, tloss_percent=0.0, first_alarm=None), row]}
+    a = apollo11.plot(res, str(tmp_path / "a"))
+    assert a == [str(tmp_path / "a.png"), str(tmp_path / "a.svg")]
+    first = (tmp_path / "a.svg").read_bytes()
+    apollo11.plot(res, str(tmp_path / "a.svg"))
+    assert (tmp_path / "a.svg").read_bytes() == first and (tmp_path / "a.png").stat().st_size > 1000

@@ -238,7 +238,9 @@ def _add_study_apollo11(study_subparsers) -> None:
                "  tloss study apollo11 --scenario apollo11-hover-v16n68 --max-tloss 20 --step 10 "
                "--variants flight,radar-bypassed --set scenario.duration_s=20\n"
                "  tloss study apollo11 --scenario apollo11-hover-v16n68 --max-tloss 30 --step 30 --variants flight "
-               "--set scenario.duration_s=30 --json\n\n"
+               "--set scenario.duration_s=30 --json\n"
+               "  tloss study apollo11 --scenario apollo11-hover-v16n68 --max-tloss 30 --step 15 --variants flight,no-v16n68 "
+               "--set scenario.duration_s=30 --plot a11.png\n\n"
                f"The whole study (every variant, 0-25 %% in 1 %% steps on {DEFAULT_SCENARIO}, 130 runs of the\n"
                "full descent, minutes on two cores): tloss study apollo11 --jobs 2")
     st.add_argument("--scenario", default=DEFAULT_SCENARIO, help=f"scenario (default {DEFAULT_SCENARIO})")
@@ -251,6 +253,9 @@ def _add_study_apollo11(study_subparsers) -> None:
     add_set_option(st)
     st.add_argument("--jobs", metavar="N", type=_pos_int, help="processes (default: CPU count)")
     st.add_argument("--json", action="store_true", help="print exactly one JSON object (sorted keys)")
+    st.add_argument("--plot", metavar="FILE",
+                    help="also plot the first alarm and the P63 load against TLOSS to FILE (.png, .svg, .pdf; "
+                         "no suffix: both)")
     st.set_defaults(func=cmd_study_apollo11)
 
 
@@ -266,9 +271,15 @@ def cmd_study_apollo11(args) -> int:
         raise InputError(f"--max-tloss {top} must be below 100")
     n = int(top / step)
     levels = [str(step * k) for k in range(n + 1)]
+    if args.plot:
+        from ..plot import targets
+
+        targets(args.plot)                        # a bad name is bad input before the runs
     jobs = args.jobs or apollo11.default_jobs()
     res = apollo11.study(args.scenario, levels=levels, variants=args.variants, sets=_sets(args),
                          seed=args.seed, jobs=jobs)
+    if args.plot:
+        apollo11.plot(res, args.plot)
     if args.json:
         _out(_dump(res) + "\n")
     else:
