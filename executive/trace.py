@@ -90,6 +90,14 @@ _K = [
     Kind("omission", ("job_id", "old_cntthrot", "alarm"), True, "P66 pass omitted (RODFLAG cleared)"),
     Kind("rodcomp", ("job_id", "phase"), True,
          "a job enters (phase 'enter') RODCOMP or reaches its THROTTLE call (phase 'throttle')"),
+    Kind("p63_zoom", ("task_id",), True,
+         "P63ZOOM at TIG + ZOOMTIME: AVGEXIT := LUNLAND and FLATOUT (the DPS to the throttle stop)"),
+    Kind("p63_pass", ("job_id", "tgo_s", "phase_switched", "wchphase"), True,
+         "a P63 (braking-phase) guidance pass computed its outputs (tgo after TTF/8CL; phase_switched: "
+         "EXTLOGIC switched to P64 on this, the final P63 pass; wchphase after EXTLOGIC)"),
+    Kind("p63_throttle", ("job_id", "fc_pct", "pulses", "at_stop"), True,
+         "THROTTLE from a P63 pass: commanded thrust in % of maximum, pulses sent, at_stop: FCOLD > HIGHCRIT "
+         "after the pass (the engine held at the throttle stop, FTP)"),
     Kind("p64_pass", ("job_id", "tgo_s", "phase_switched", "tredes", "gain"), True,
          "a P64 guidance pass computed its outputs (tgo after TTF/8CL; phase_switched: EXTLOGIC switched to "
          "P66 on this, the final P64 pass; TREDES of V06N64; gain: the CGCALC gain used, None if not erected)"),

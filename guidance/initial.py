@@ -40,7 +40,7 @@ def flight_state(pad, lm, unfc2=None, p64=None) -> Erasable:
     if p64 is not None:
         e.LAND = tuple(float(x) for x in p64.land)
         e.HCALC = e.HCALC1 = math.dist(e.R, (0.0, 0.0, 0.0)) - p64.land_abs
-        e.MODREG, e.WCHPHASE, e.WCHPHOLD = 64, 1, 1
+        e.MODREG, e.WCHPHASE, e.WCHPHOLD = p64.mode, p64.wchphase, p64.wchphold   # 64, 1 at high gate; 63, 0 at PDI
         e.XOVINFLG = True                     # P63/P64: X-axis override inhibited, window pointing on
         if any(p64.unfc2):
             e.UNFC2 = tuple(float(x) for x in p64.unfc2)

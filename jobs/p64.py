@@ -48,6 +48,8 @@ class P64Machine:
     last: object = None                # the last P64PassResult
     rows: list = field(default_factory=list)   # per-pass (t_s, tgo, cduxd_deg) for studies
     psi_prev: float | None = None      # guidance-frame azimuth of the previous pass (rad), for p64_yaw
+    p63_passes: int = 0                # P63 (braking-phase) passes computed
+    last_p63_piptime: int | None = None   # PIPTIME of the last P63 pass computed (FASTCHNG on a restart)
 
     @property
     def active(self) -> bool:
@@ -74,6 +76,8 @@ def p64_pass(m, job, fp):
         assert out.action == "STARTP66"
         _handover(m, job, fp)
         return True
+    if st.wchphase == 0:                                # P63 (BRAKQUAD): jobs/p63.py's costs and outputs
+        return (yield from _p63_pass(m, job, fp))
     yield m.w("jobs", "P64_TTFINCR", interp=True)
     if st.redflag and st.tredes != 0:
         yield m.w("jobs", "P64_REDESIG", interp=True)
@@ -82,6 +86,7 @@ def p64_pass(m, job, fp):
     yield m.w("jobs", "P64_QUADGUID_AFCCALC", interp=True)
     yield m.w("jobs", "P64_EXTLOGIC_CGCALC", interp=True)
     yield m.w("jobs", "P64_EXNORM", interp=True)
+    mode_before = st.mode
     try:
         out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
                             np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
@@ -104,6 +109,8 @@ def p64_pass(m, job, fp):
         return True
     pm.last = out
     pm.passes += 1
+    if st.mode == 64 and mode_before != 64:
+        yield from _startp64(m, job, fp)
     e.UNFC2 = tuple(float(x) for x in out.unfc2)
     e.UNWC2 = tuple(float(x) for x in out.unwc2)
     e.AFC = float(out.afc)
@@ -153,6 +160,80 @@ def p64_pass(m, job, fp):
         yield from reflash(m, job, fp, "V06N64", _p64ceed, cost="P64_DISPLAY")
     else:
         yield from regodsp(m, job, fp, "V06N64", cost="P64_DISPLAY")
+    return False
+
+
+def _startp64(m, job, fp):
+    """STARTP64's machine side (LLGE p.802): NEWMODEX 64 (the program record and the major-mode display
+    job, NOVAC PRIO30), the DAP's deadband P64DB (tasks/dap.py: STARTP64 just stores DB)."""
+    fp.e.MODREG = 64
+    fp.newmode(job.id)
+    if fp.dap is not None:
+        from guidance import dap as gdap
+        gdap.set_deadband(fp.dap.state, "P64")
+    yield from m.novac(0o30, "DSPMMJOB")
+    yield ops.REL_OP
+
+
+def _p63_pass(m, job, fp):
+    """One P63 pass (Luminary099 LLGE p.801-815, WCHPHASE 0): TTFINCR, RGVGCALC (no REDESIG), TTF/8CL,
+    QUADGUID/AFCCALC, CGCALC -> EXTLOGIC, EXBRAK, THROTTLE, FINDCDUW -2, DISPEXIT (group 3 killed) and
+    P63DISPS (V06N63 by REGODSPR on 099).  A group-3 restart (GUIDRESTART at PRIO21) of a pass whose
+    outputs were already computed resumes after them (FASTCHNG moved the restart point past AFCCALC
+    and EXTLOGIC: the pass is not computed twice).  Returns False (no P66 hand-over from P63)."""
+    e, pad, pm = fp.e, fp.pad, fp.p64
+    st = pm.st
+    resumed = (job.name == "GUIDRESTART" and pm.last_p63_piptime == e.PIPTIME and pm.last is not None)
+    if resumed:
+        out = pm.last
+    else:
+        yield m.w("jobs", "P63_TTFINCR", interp=True)
+        yield m.w("jobs", "P63_RGVGCALC", interp=True)
+        yield m.w("jobs", "P63_TTF8CL", interp=True)
+        yield m.w("jobs", "P63_QUADGUID_AFCCALC", interp=True)
+        yield m.w("jobs", "P63_CGCALC_EXTLOGIC", interp=True)
+        try:
+            out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
+                                np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
+        except RootFailure:
+            fp.vehicle.dap_stoprate()
+            yield from m.alarm(ALARM_01406)
+            yield ops.END_OP
+            return False
+        pm.last = out
+        pm.last_p63_piptime = e.PIPTIME
+        pm.p63_passes += 1
+        e.UNFC2 = tuple(float(x) for x in out.unfc2)
+        e.UNWC2 = tuple(float(x) for x in out.unwc2)
+        e.AFC = float(out.afc)
+        e.WCHPHASE, e.WCHPHOLD = st.wchphase, st.wchphold
+        m.trace.emit(m.env.now, "p63_pass", job.name, job.id, -float(out.ttf), bool(out.phase_switched),
+                     st.wchphase)
+    # EXBRAK, STEER?, THROTTLE
+    yield m.w("jobs", "P63_EXBRAK_THROTTLE")
+    vehicle = fp.vehicle
+    pulses, fc = throttle(e, pad, m.time_cs(), measured_acceleration(e.ABDELV, e.PGUIDE), p66=False)
+    vehicle.thrust_pulses(pulses)
+    m.trace.emit(m.env.now, "p63_throttle", job.name, job.id, vehicle.thrust_percent(fc), pulses,
+                 bool(e.FCOLD > pad.HIGHCRIT))
+    auto = not vehicle.crew["attitude_hold"]
+    yield m.w("jobs", "P63_FINDCDUW" if auto else "FINDCDUW_NOATT", interp=True)
+    res = findcduw(e, pad, e.UNFC2, vehicle.cdus(), vehicle.cdud(), pngcs_auto=auto, engine_on=True)
+    if not res.stoprate and auto:
+        vehicle.dap_load(res)
+        m.trace.emit(m.env.now, "attitude", job.name, job.id)
+    for code in res.alarms:
+        yield from m.alarm(code)
+    # DISPEXIT: group 3 killed ("displays will be restored by next guidance cycle"), then P63DISPS
+    m.set_phase(3, None)
+    if fp.flundisp:
+        yield ops.END_OP
+        return False
+    if fp.feat["p64_display"] == "REFLASHR":        # R-forms: a separate display job, then ENDLLJOB
+        yield from regodspr(m, job, fp, "V06N63", cost="P63_DISPLAY")
+        yield ops.END_OP
+        return False
+    yield from regodsp(m, job, fp, "V06N63", cost="P63_DISPLAY")
     return False
 
 

@@ -16,7 +16,7 @@ from tasks.flashing import FlashingDisplay
 from tasks.pinball import Pinball
 from tasks.phases import phase_2_21, phase_3_guidance, phase_5_3, phase_5_4, phase_5_servicer
 
-from . import displays, p66, radar, servicer
+from . import displays, p63, p66, radar, servicer
 from .vehicle import VehicleIO
 
 __all__ = ["FlightProgram", "load_program", "program_names", "phase_5_3", "phase_5_4", "phase_5_servicer",
@@ -46,7 +46,7 @@ class FlightProgram:
         """``attitude``: "approximation" (the fixed-cost DAP stand-in flying the plant's approximate attitude)
         or "rigidbody" (the LM131R1 DAP, tasks/dap.py, flying an LM with ATT_MODEL = "rigidbody");
         ``dap_deadband_deg`` overrides the program's deadband; ``cdu_offset`` (guidance.plant.disturbance
-        .CduOffset) is added to the CDUs the DAP reads; ``dap_phase`` ("P66" or "P64") the program phase the
+        .CduOffset) is added to the CDUs the DAP reads; ``dap_phase`` ("P66", "P64" or "P63") the program phase the
         run starts in (its deadband and XOVINHIB); ``radar_interlock``: the radar-read interlock (RADSTALL, BAILOUT
         31210/1210) of jobs/radar.py."""
         self.m = m
@@ -71,14 +71,15 @@ class FlightProgram:
         self.rod_clicks: list[int] = []
         self.touchdown_seen = False
         self.first_pass_done = False
-        self.p64 = None                # jobs.p64.P64Machine when the run starts in P64 (high gate)
+        self.p64 = None                # jobs.p64.P64Machine when the run starts in P64 (high gate) or P63
+        self.p63 = None                # jobs.p63.P63State when the run starts at PDI (P63IGN .. P63ZOOM)
         self.dap = None                # tasks.dap.Dap: the LM131R1 DAP (attitude = "rigidbody")
         if attitude == "rigidbody":
             self.dap = _lm131r1_dap(m, self, lm, dap_phase, dap_deadband_deg, cdu_offset)
             self.vehicle.dap = self.dap
         elif attitude != "approximation":
             raise ValueError(f"attitude must be 'rigidbody' or 'approximation', not {attitude!r}")
-        for mod in (servicer, p66, displays, radar, readaccs, r10r11, rodtask, dap, periodic, crew):
+        for mod in (servicer, p63, p66, displays, radar, readaccs, r10r11, rodtask, dap, periodic, crew):
             mod.register(m, self)
         m.on_restart = self._goprog3
         self.newmode(-1)               # the major mode the run starts in (MODREG of the initial state)

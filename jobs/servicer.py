@@ -9,6 +9,7 @@ from guidance import servicer as nav
 from tasks.dap import servicer_accs
 from tasks.phases import phase_5_servicer
 
+from .p63 import dsp2cadr
 from .p66 import lunland
 
 __all__ = ["servicer", "register"]
@@ -39,6 +40,9 @@ def servicer(m, job, fp):
         # SERVOUT: USEQRJTS and 1/ACCS by BANKCALL (SERVICER p.857-858), before AVGEXIT: job work at PRIO 20
         yield from servicer_accs(m, fp)
     yield m.w("jobs", "SERVOUT_TAIL", interp=True)
+    if fp.p63 is not None and not fp.p63.zoomed:    # AVGEXIT = DSP2CADR until P63ZOOM (jobs/p63.py)
+        yield from dsp2cadr(m, job, fp)
+        return
     yield from lunland(m, job, fp)
 
 

@@ -36,6 +36,7 @@ from guidance.initial import attitude_hold, flight_state
 from guidance.p64 import COUNTEM
 from guidance.padload import load_pad
 from guidance.plant.lm import LM
+from jobs.p63 import pdi_start
 from jobs.p64 import NotModelled, high_gate
 from jobs.program import FlightProgram, program_names
 from tasks.crew import press_keys
@@ -177,8 +178,11 @@ class Run:
         p64m = None
         attitude = opts.get("attitude", DEFAULT_ATTITUDE)
         params = {"ATT_MODEL": "rigidbody"} if attitude == "rigidbody" else None
+        p63s = None
         if cfg.get("p64") is not None:          # start at high gate in P64 (jobs/p64.py), the program's data
             lm, p64m = high_gate(cfg["p64"], random.Random(cfg["seed"]), cfg["program"], params)
+        elif cfg.get("p63") is not None:        # start at PDI in P63 (jobs/p63.py)
+            lm, p64m, p63s = pdi_start(cfg["p63"], random.Random(cfg["seed"]), cfg["program"], params)
         else:
             lm = LM(dict(cfg["initial"]), params, random.Random(cfg["seed"]))
         self.lm = lm
@@ -186,7 +190,7 @@ class Run:
         dist = cfg.get("disturbance") or {}
         self.fp = fp = FlightProgram(m, cfg["program"], pad, e, lm, opts["lrbypass"], opts["flundisp"],
                                      attitude=attitude, dap_deadband_deg=opts.get("dap_deadband_deg"),
-                                     dap_phase="P66" if p64m is None else "P64",
+                                     dap_phase="P66" if p64m is None else ("P64" if p63s is None else "P63"),
                                      cdu_offset=_cdu_offset(dist.get("cdu_offset")),
                                      radar_interlock=opts.get("radar_interlock", False))
         if "torque" in dist:
@@ -195,6 +199,7 @@ class Run:
                                period_s=tuple(tq["period_s"]),
                                phase_rad=tuple(math.radians(x) for x in tq["phase_deg"]))
         fp.p64 = p64m
+        fp.p63 = p63s
         m.entries["EXTRAJOB"] = _extrajob
         k = machine_constants()["interrupts"]
         m.start()
@@ -207,6 +212,8 @@ class Run:
         m.tbase[5] = 0
         m.set_phase(5, phase_5_4())
         m.schedule_task(READACCS_PERIOD_CS, "READACCS")
+        if p63s is not None:                    # P63IGN: WAITLIST ZOOMTIME P63ZOOM (t = 0 is TIG)
+            m.schedule_task(p63s.zoomtime_cs, "P63ZOOM")
         # the CPU ledger closes a window at every nominal READACCS time, so each window is one 2-s
         # guidance cycle (the last one ends with the run)
         m.account_every(cs_to_ticks(READACCS_PERIOD_CS), cs_to_ticks(READACCS_PERIOD_CS))

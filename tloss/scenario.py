@@ -86,7 +86,7 @@ from .errors import InputError
 
 BUILTIN = Path(__file__).parent / "scenarios"
 
-_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64", "disturbance"}
+_TOP = {"scenario", "initial", "options", "padload", "tloss", "crew", "p64", "p63", "disturbance"}
 _SCEN = {"name", "description", "program", "duration_s", "after_touchdown_s", "seed"}
 _INIT = {"h_m", "vz_mps", "vh_mps", "vx_down_mps", "vy_mps", "y_m", "z_m", "mass_kg", "cdu_deg", "thrust_N",
          "manual_thrust_N"}
@@ -102,6 +102,8 @@ _TORQUE = {"constant_nm", "amplitude_nm", "period_s", "phase_deg"}
 _ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click", "keys"}
 _KEYED = ("V16N68E", "KEYREL")          # the keyed sequences the DSKY model knows (jobs/displays.py CHARIN)
 KEY_INTERVAL_S = 0.5                    # estimated: a crew member keys about two keys a second
+_P63 = {"start", "mass_pdi", "ttf_guess", "vign", "rignx", "rignz", "tland_after_pdi", "zoomtime",
+        "ignition_thrust_fraction"}
 _P64 = {"config", "fix", "quant_mode", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
         "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
 
@@ -294,7 +296,30 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             raise InputError(f"program {prog} has no P64 data, so the scenario cannot start in P64 "
                              f"(programs with P64 data: {', '.join(with_p64)})")
         out["p64"] = _p64(raw["p64"])
+    if "p63" in raw:                      # start at PDI in P63 (jobs/p63.py)
+        if "p64" in raw:
+            raise InputError("[p63] and [p64] exclude each other: a run starts at PDI or at high gate")
+        if not revisions.get(prog).has_p64:
+            with_p64 = [n for n in programs if revisions.get(n).has_p64]
+            raise InputError(f"program {prog} has no P63/P64 data, so the scenario cannot start at PDI "
+                             f"(programs with them: {', '.join(with_p64)})")
+        out["p63"] = _p63(raw["p63"])
     return out
+
+
+def _p63(t) -> dict:
+    """[p63]: start at PDI in P63 (jobs/p63.py); overrides of guidance/p64/data/pdi_luminary099.toml."""
+    _keys(t, _P63, "p63")
+    o = {"start": "pdi"}
+    if "start" in t and t["start"] != "pdi":
+        raise InputError(f"p63.start must be 'pdi', not {t['start']!r}")
+    rng = {"mass_pdi": (5000, 20000), "ttf_guess": (-2000, -10), "vign": (0, 3000), "rignx": (-2e5, 2e5),
+           "rignz": (-2e6, 0), "tland_after_pdi": (0, 3600), "zoomtime": (0, 100),
+           "ignition_thrust_fraction": (0.1, 1.0)}
+    for k, (lo, hi) in rng.items():
+        if k in t:
+            o[k] = _num(t[k], f"p63.{k}", lo, hi)
+    return o
 
 
 def _crew_keys(ev: dict, i: int) -> dict:
@@ -566,6 +591,17 @@ FIELDS = {
          "Apollo 11's rendezvous-radar CDUs: 2 x 6,400 counts/s (15 %) times scale"),
         ("onset_s", "0.0", "the TLOSS starts at this time, s (none before; its place in the 2-s cycle is its phase)"),
     ],
+    "p63": [
+        ("start", '"pdi"', "start at PDI: P63IGN, P63ZOOM at ZOOMTIME, the braking phase (jobs/p63.py)"),
+        ("mass_pdi", "15151.0", "LM mass at PDI, kg (data: guidance/p64/data/pdi_luminary099.toml)"),
+        ("ttf_guess", "-664.4", "first guess of the braking-phase time to go, s (GUIDDURN)"),
+        ("vign", "1690.26", "IGNALG target speed at throttle-up, m/s (VIGN)"),
+        ("rignx", "-39782.0", "IGNALG target RGU x (up), m (RIGNX)"),
+        ("rignz", "-436656.0", "IGNALG target RGU z (downrange), m (RIGNZ)"),
+        ("tland_after_pdi", "846.05", "TLAND after PDI, s: XP through the site then"),
+        ("zoomtime", "26.0", "ZOOMTIME, s (P63ZOOM after TIG)"),
+        ("ignition_thrust_fraction", "0.1", "DPS thrust before FLATOUT, fraction of F_NOM"),
+    ],
     "p64": [
         ("config", '"B"', "Memo 194 configuration A | B | C"),
         ("fix", "false", "the memo's fix (|LAND| doubled first: 1/16-m grid)"),
@@ -640,8 +676,10 @@ def template(name: str) -> str:
            "# Any key can also be set on the command line: --set TABLE.KEY=VALUE (e.g. --set initial.h_m=30).",
            "# The seed changes only the landing-radar noise.", ""]
     out += head + ([""] if head else [])
-    for table in ("scenario", "initial", "options", "disturbance", "padload", "tloss", "p64"):
+    for table in ("scenario", "initial", "options", "disturbance", "padload", "tloss", "p64", "p63"):
         have = raw.get(table)
+        if table == "p63" and have is None:
+            continue
         if table == "padload":
             if have:
                 out.append("[padload]                                    # overrides of the program's "
@@ -661,7 +699,8 @@ def template(name: str) -> str:
         on_table = have is not None
         doc = {"scenario": "", "initial": "the LM at t = 0", "options": "",
                "disturbance": "validation disturbances of the attitude loop (rigidbody only)",
-               "tloss": "exactly one of the four models", "p64": "start at high gate in P64"}[table]
+               "tloss": "exactly one of the four models", "p64": "start at high gate in P64",
+               "p63": "start at PDI in P63 (Luminary 099)"}[table]
         head_line = f"{'' if on_table else '# '}[{table}]"
         out.append(f"{head_line:<44} # {doc}" if doc else head_line)
         have = have or {}

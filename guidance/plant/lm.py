@@ -8,7 +8,8 @@ omega*(sin lat, -cos lat sin Az, cos lat cos Az) (site latitude lat, approach az
 API (times in s, SI units; all deterministic for a given rng):
   LM(init, params=None, rng=None)   init: dict with h_m (nav-base height above the surface), vz_mps (up),
         vy_mps, vx_down_mps (surface-relative, SM axes; 'vh_mps' puts the whole horizontal speed downrange),
-        y_m, z_m (offset from the site), mass_kg, cdu_deg (OGA, IGA, MGA), thrust_N (default hover).
+        y_m, z_m (offset from the site), mass_kg, cdu_deg (OGA, IGA, MGA), thrust_N (default hover);
+        or, for a state far from the site, r_sm_m and v_sm_mps (position and inertial velocity in SM).
         params: dict overriding plant.toml values; rng: random.Random for the sensor noise.
   advance(t_s)         integrate to absolute time t_s (no-op if t_s <= t).
   pipa_counts()        integer PIPA pulses (x, y, z) accumulated since the last zero_pipas().
@@ -113,11 +114,18 @@ class LM:
         lat, az = radians(p["SITE_LAT"]), radians(p["APPROACH_AZ"])
         self.wm = (w * sin(lat), -w * cos(lat) * sin(az), w * cos(lat) * cos(az))
         self.land = (self.rm, 0.0, 0.0)
-        h = init.get("h_m", 40.0)
-        r = (self.rm + h, init.get("y_m", 0.0), init.get("z_m", 0.0))
-        vrel = (init.get("vz_mps", -1.3), init.get("vy_mps", 0.0), init.get("vx_down_mps", init.get("vh_mps", 1.0)))
-        self.r = r
-        self.v = add(vrel, cross(self.wm, r))
+        if "r_sm_m" in init:
+            # a general state (e.g. ~440 km uprange at PDI): position and inertial velocity in SM
+            r = tuple(float(x) for x in init["r_sm_m"])
+            self.r = r
+            self.v = tuple(float(x) for x in init["v_sm_mps"])
+        else:
+            h = init.get("h_m", 40.0)
+            r = (self.rm + h, init.get("y_m", 0.0), init.get("z_m", 0.0))
+            vrel = (init.get("vz_mps", -1.3), init.get("vy_mps", 0.0),
+                    init.get("vx_down_mps", init.get("vh_mps", 1.0)))
+            self.r = r
+            self.v = add(vrel, cross(self.wm, r))
         self.t = 0.0
         self.mass = init.get("mass_kg", p["MASS0"])
         self.pulse_n = p["PULSE_N"]
