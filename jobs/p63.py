@@ -58,7 +58,9 @@ def pdi_start(p63cfg: dict, rng, program: str, params: dict | None = None):
     plant.update(params or {})
     probe = LM({}, plant)
     p = probe.p
-    data = load_pdi_data()
+    if not prog.pdi:
+        raise ValueError(f"revision {program}'s P64 data name no PDI data (P63 from PDI: Luminary 099 only)")
+    data = load_pdi_data(prog.pdi)
     for k, v in (p63cfg or {}).items():
         if k.upper() in data:
             data[k.upper()] = float(v)

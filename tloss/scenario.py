@@ -303,6 +303,11 @@ def validate(raw: dict, programs: list[str], padload_names) -> dict:
             with_p64 = [n for n in programs if revisions.get(n).has_p64]
             raise InputError(f"program {prog} has no P63/P64 data, so the scenario cannot start at PDI "
                              f"(programs with them: {', '.join(with_p64)})")
+        from guidance.p64.program import load_program as p64_data
+        if not p64_data(prog).pdi:
+            raise InputError(f"program {prog}: the P63 start at PDI is modelled for Luminary 099 only (its "
+                             f"P63IGN/P63ZOOM, TTFINCR and R-form displays; apollo11.md 3.8); {prog}'s P64 data "
+                             f"name no PDI data")
         out["p63"] = _p63(raw["p63"])
     return out
 

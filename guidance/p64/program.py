@@ -54,6 +54,7 @@ class P64Program:
     mem: dict[int, int] = field(default_factory=dict)
     site: dict = field(default_factory=dict)
     source: str = ""
+    pdi: str = ""          # the revision's PDI data file (guidance/p64/braking.py), "" if P63 from PDI is not modelled
 
     # -- memory access -------------------------------------------------------------------------
     def addr(self, name: str) -> int:
@@ -132,4 +133,4 @@ def load_program(name: str) -> P64Program:
                       exit_word=octal_to_word(pr["exit_word_octal"]), cgcalc_index=pr["cgcalc_index"],
                       window_test=pr["window_test"], zeromid=bool(pr["zeromid"]),
                       azeach=float(pr["azeach"]), eleach=float(pr["eleach"]), items=items, mem=mem,
-                      site=dict(d.get("site", {})), source=pr.get("source", ""))
+                      site=dict(d.get("site", {})), source=pr.get("source", ""), pdi=pr.get("pdi", ""))
