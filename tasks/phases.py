@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from executive.activities import PhaseEntry, PhaseItem
 
-__all__ = ["phase_5_3", "phase_5_4", "phase_5_servicer", "phase_2_21", "phase_3_guidance"]
+__all__ = ["phase_5_3", "phase_5_4", "phase_5_servicer", "phase_2_21", "phase_3_guidance", "phase_3_zoom"]
 
 
 def phase_5_3() -> PhaseEntry:
@@ -37,3 +37,10 @@ def phase_3_guidance(prio: int = 0o20) -> PhaseEntry:
     """LUNLAND OCT 05023 / 20000 (type C): restart the guidance job at PRIO20 (M17); Luminary 099's
     LUNLAND gives OCT 21000, PRIO21 (the manifest's guidance_restart_prio)."""
     return PhaseEntry(2, [PhaseItem("job", "GUIDRESTART", prio=prio, findvac=True)], "C")
+
+
+def phase_3_zoom(zoomtime_cs: int) -> PhaseEntry:
+    """Group 3 from TIG to P63ZOOM (BURN_BABY_BURN p.739-741: 2PHSCHNG groups 4 and 3 at ignition, the ZOOM
+    restart point 3.3SPOT): a restart re-creates the P63ZOOM task ZOOMTIME after TBASE3 (= TIG), or in
+    10 ms if that is past (group 4 and the ignition's other restart items are not modelled)."""
+    return PhaseEntry(3, [PhaseItem("task", "P63ZOOM", delay_cs=int(zoomtime_cs))], "A")

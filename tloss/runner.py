@@ -40,7 +40,7 @@ from jobs.p63 import pdi_start
 from jobs.p64 import NotModelled, high_gate
 from jobs.program import FlightProgram, program_names
 from tasks.crew import press_keys
-from tasks.phases import phase_5_4
+from tasks.phases import phase_3_zoom, phase_5_4
 
 from .models import tloss_model, tloss_percent_label
 from .errors import InputError
@@ -212,8 +212,10 @@ class Run:
         m.tbase[5] = 0
         m.set_phase(5, phase_5_4())
         m.schedule_task(READACCS_PERIOD_CS, "READACCS")
-        if p63s is not None:                    # P63IGN: WAITLIST ZOOMTIME P63ZOOM (t = 0 is TIG)
+        if p63s is not None:                    # P63IGN: WAITLIST ZOOMTIME P63ZOOM (t = 0 is TIG), group 3.3
             m.schedule_task(p63s.zoomtime_cs, "P63ZOOM")
+            m.tbase[3] = 0
+            m.set_phase(3, phase_3_zoom(p63s.zoomtime_cs))
         # the CPU ledger closes a window at every nominal READACCS time, so each window is one 2-s
         # guidance cycle (the last one ends with the run)
         m.account_every(cs_to_ticks(READACCS_PERIOD_CS), cs_to_ticks(READACCS_PERIOD_CS))

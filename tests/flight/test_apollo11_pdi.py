@@ -217,3 +217,15 @@ def test_a_restart_in_p63_rebuilds_groups_3_and_5_and_guidance_goes_on():
     assert len(a) == len(b)
     assert max(abs(x - y) for x, y in zip(a, b)) < 0.05
     assert ref_s["alarms"] == []
+
+
+def test_a_restart_in_the_ignition_phase_keeps_p63zoom():
+    """Group 3 at 3.3 from TIG (the ZOOM restart point): a 1202 at 10 s clears the Waitlist, GOPROG3
+    re-creates P63ZOOM at TBASE3 + ZOOMTIME = 26 s, and the braking phase starts as without the restart."""
+    burst = [{"t_s": 10.5, "action": "extra_jobs", "value": 8, "prio": 0o10}]
+    s, rec = _run(tloss=0, duration_s=32.0, crew=burst)
+    assert [a["code"] for a in s["alarms"]] == ["01202"]
+    assert 3 in next(d for t, k, n, d in rec if k == "restart")[0]
+    zoom = [t for t, k, n, d in rec if k == "p63_zoom"]
+    assert len(zoom) == 1 and 26 * TPS <= zoom[0] < 26.01 * TPS
+    assert [t for t, k, n, d in rec if k == "p63_pass"]
