@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from executive.activities import PhaseEntry, PhaseItem
 
-__all__ = ["phase_5_3", "phase_5_4", "phase_5_servicer", "phase_2_21", "phase_3_guidance", "phase_3_zoom"]
+__all__ = ["phase_5_3", "phase_5_4", "phase_5_5", "phase_5_servicer", "phase_2_21", "phase_3_guidance", "phase_3_zoom"]
 
 
 def phase_5_3() -> PhaseEntry:
@@ -20,6 +20,12 @@ def phase_5_4() -> PhaseEntry:
     """Group 5 phase 4 (READACCS MAKEACCS GNUTFAZ5): as 5.3, the 2-s PIPA task after TBASE5
     (estimated: RESTART_TABLES 5.4SPOT not read; the PIPA cycle is what group 5 protects)."""
     return PhaseEntry(4, [PhaseItem("task", "REREADAC", delay_cs=200)], "A")
+
+
+def phase_5_5() -> PhaseEntry:
+    """Group 5 phase 5 (READACCS PIPSDONE: GNUFAZE5, TBASE5 unchanged): 5.5SPOT OCT 77777 -2CADR REDO5.5, the
+    rest of READACCS after the PIPA read at once (Luminary099 SERVICER p.858, RESTART_TABLES p.242)."""
+    return PhaseEntry(5, [PhaseItem("task", "REDO5.5", delay_cs=0)], "A")
 
 
 def phase_5_servicer() -> PhaseEntry:

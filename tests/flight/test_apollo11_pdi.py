@@ -229,3 +229,19 @@ def test_a_restart_in_the_ignition_phase_keeps_p63zoom():
     zoom = [t for t, k, n, d in rec if k == "p63_zoom"]
     assert len(zoom) == 1 and 26 * TPS <= zoom[0] < 26.01 * TPS
     assert [t for t, k, n, d in rec if k == "p63_pass"]
+
+
+@pytest.mark.slow
+def test_a_restart_at_readaccs_goes_on_from_redo55_without_a_second_pipa_read(rr_cdu_keyed):
+    """Luminary 099 READACCS sets phase 5.5 after PIPASR (SERVICER p.858): the 1201/1202 of its FINDVAC
+    restarts through REDO5.5 -- the SERVICER for the DELV already read, no second PIPA read, and the next
+    READACCS 2 s after REDO5.5's GOREADAX (the lattice slips by the restart's few ms, < 50 ms: C4/C12)."""
+    s, rec = rr_cdu_keyed
+    reads = [t for t, k, n, d in rec if k == "piptime"]
+    restarts = [t for t, k, n, d in rec if k == "restart"]
+    assert restarts
+    for r in restarts:
+        before = max(t for t in reads if t <= r)
+        after = min(t for t in reads if t > r)
+        assert r - before < 0.01 * TPS                    # the alarm came from that READACCS's FINDVAC
+        assert 2.0 * TPS <= after - before < 2.05 * TPS   # one read per 2 s: none repeated
