@@ -76,6 +76,9 @@ class _Tally:
         self.p64_switch = self.p64_handover = None
         self.p64_fc: list[float] = []
         self.p64_yaw: list[tuple] = []
+        self.p63_zoom = self.p63_down = self.p63_switch = None
+        self.p63_n = 0
+        self.p63_at_stop = None
         self.piptime_s = None
         self.program = None                        # the last program record's name (MODREG), for alarms
         self.holders = None                        # (tick, code, holders dict) of a holders record not yet used
@@ -90,6 +93,27 @@ class _Tally:
         self.p64_tgo.append(data[1])
         if data[2] and self.p64_switch is None:
             self.p64_switch = {"t_s": round(_s(tick), 6), "tgo_s": round(data[1], 6)}
+
+    def p63_zoom_(self, tick, name, data):
+        if self.p63_zoom is None:
+            self.p63_zoom = _s(tick)
+
+    def p63_pass_(self, tick, name, data):
+        self.p63_n += 1
+        if data[2] and self.p63_switch is None:
+            self.p63_switch = {"t_s": round(_s(tick), 6), "tgo_s": round(data[1], 6)}
+
+    def p63_throttle_(self, tick, name, data):
+        """The throttle-down: the first P63 THROTTLE that commands below the stop (PIFPSET = FP - FMAXODD)."""
+        if self.p63_down is None and data[2] < 0:
+            self.p63_down = {"t_s": round(_s(tick), 6), "fc_pct": data[1]}
+
+    def p63(self) -> dict | None:
+        """The P63 figures, or None for a run that never was in P63's braking phase."""
+        if self.p63_zoom is None and not self.p63_n:
+            return None
+        return {"zoom_s": None if self.p63_zoom is None else round(self.p63_zoom, 6), "passes": self.p63_n,
+                "throttle_down": self.p63_down, "phase_switch": self.p63_switch}
 
     def p64_throttle(self, tick, name, data):
         self.p64_fc.append(data[1])
@@ -165,7 +189,8 @@ class _Tally:
 
     HANDLERS = {"cpu": cpu_,
                 "program": program_, "holders": holders_,
-                "piptime": piptime, "p64_pass": p64_pass, "p64_throttle": p64_throttle, "p64_yaw": p64_yaw_,
+                "piptime": piptime, "p63_zoom": p63_zoom_, "p63_pass": p63_pass_, "p63_throttle": p63_throttle_,
+                "p64_pass": p64_pass, "p64_throttle": p64_throttle, "p64_yaw": p64_yaw_,
                 "p64_handover": p64_handover_, "p66_test": p66_test, "omission": omission,
                 "throttle": throttle, "alarm": alarm, "restart": restart, "rodcomp": rodcomp,
                 "flush": job_gone, "job_end": job_gone, "touchdown": touchdown_, "account": account}
@@ -216,6 +241,10 @@ class _Tally:
         if dap is not None:
             # only runs of the LM131R1 DAP (options.attitude = "rigidbody") carry the key
             out["dap"] = dap
+        p63 = self.p63()
+        if p63 is not None:
+            # only runs that start at PDI (jobs/p63.py) carry the key, as for p64
+            out["p63"] = p63
         p64 = self.p64()
         if p64 is not None:
             # only runs that start in P64 carry the key, so P66-only summaries stay byte-identical to the

@@ -245,3 +245,15 @@ def test_a_restart_at_readaccs_goes_on_from_redo55_without_a_second_pipa_read(rr
         after = min(t for t in reads if t > r)
         assert r - before < 0.01 * TPS                    # the alarm came from that READACCS's FINDVAC
         assert 2.0 * TPS <= after - before < 2.05 * TPS   # one read per 2 s: none repeated
+
+
+@pytest.mark.slow
+def test_the_summary_names_the_p63_events_from_the_trace(nominal):
+    s, rec = nominal
+    down, p64, p66, switch = _events(rec)
+    p63 = s["p63"]
+    assert p63["zoom_s"] == pytest.approx(26.0, abs=0.01)
+    assert p63["throttle_down"]["t_s"] == pytest.approx(down, abs=1e-6)
+    assert p63["phase_switch"]["tgo_s"] == pytest.approx(switch, abs=1e-6)
+    assert p63["passes"] == sum(1 for t, k, n, d in rec if k == "p63_pass")
+    assert "p63" not in runner.run(runner.build_config("apollo13-p66", tloss=0, duration_s=10.0))

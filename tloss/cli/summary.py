@@ -66,6 +66,13 @@ def human_summary(s: dict, lateness_test: bool | None = None) -> str:
             s66 += (f"; lateness (2LATE466 test, TIME - PIPTIME) max {_num(lat.get('max'))} s, "
                     f"mean {_num(lat.get('mean'))} s")
         lines.append(s66)
+    p63 = g("p63")
+    if p63:
+        down, sw = p63.get("throttle_down"), p63.get("phase_switch")
+        lines.append(f"P63: {p63.get('passes')} passes from P63ZOOM at {_num(p63.get('zoom_s'), 1)} s; throttle-down "
+                     + (f"at {_num(down['t_s'], 1)} s" if down else "none")
+                     + "; EXTLOGIC's switch to P64 " + (f"on the pass at {_num(sw['t_s'], 1)} s (tgo {_num(sw['tgo_s'], 1)} s), "
+                                                          "P64 from the next" if sw else "none"))
     lines += _alarm_line(g("alarms") or [])
     lines.append(f"restarts: {g('restarts')}; most jobs in RODCOMP at once: {g('rodcomp_max_concurrency')}")
     td = g("touchdown")
