@@ -30,7 +30,7 @@ from .displays import regodsp, regodspr
 
 __all__ = ["P63State", "pdi_start", "dsp2cadr", "p63zoom", "register", "FLATOUT_PULSES"]
 
-FLATOUT_PULSES = 4096     # FLATOUT (THROTTLE_CONTROL_ROUTINES p.793-797): CAF BIT13 to THRUST, FCOLD := -0
+FLATOUT_PULSES = 4096     # FLATOUT (Luminary099 THROTTLE_CONTROL_ROUTINES p.796): CAF BIT13 (4096 pulses) to PIFPSET
 
 
 @dataclass
@@ -103,8 +103,14 @@ def p63zoom(m, task, fp):
     yield m.w("tasks", "P63ZOOM")               # incl. its PHASCHNG (type A)
     fp.p63.zoomed = True
     fp.p63.zoom_t_s = ticks_to_seconds(m.env.now)
+    # FLATOUT (THROTTLE_CONTROL_ROUTINES p.796): PIFPSET := 4096, FCOLD := PIF := -0, then DOIT: THRUST :=
+    # PIF + PIFPSET, TTHROT := TIME1, and FWCOMP with PIF = -0 leaves FWEIGHT zero
+    e = fp.e
     fp.vehicle.thrust_pulses(FLATOUT_PULSES)
-    fp.e.FCOLD = 0.0
+    e.FCOLD = 0.0
+    e.PIF, e.PIFPSET, e.THRUST = 0, FLATOUT_PULSES, FLATOUT_PULSES
+    e.TTHROT = int(m.time_cs()) & 0o37777
+    e.FWEIGHT = 0.0
     m.trace.emit(m.env.now, "p63_zoom", task.name, task.id)
     m.set_phase(3, None)
 
