@@ -257,3 +257,27 @@ def test_the_summary_names_the_p63_events_from_the_trace(nominal):
     assert p63["phase_switch"]["tgo_s"] == pytest.approx(switch, abs=1e-6)
     assert p63["passes"] == sum(1 for t, k, n, d in rec if k == "p63_pass")
     assert "p63" not in runner.run(runner.build_config("apollo13-p66", tloss=0, duration_s=10.0))
+
+
+def test_the_same_inputs_give_the_same_summary():
+    import json
+    a = runner.run(runner.build_config("apollo11-pdi", tloss=15, duration_s=40.0, sets=[("crew", [])]))
+    b = runner.run(runner.build_config("apollo11-pdi", tloss=15, duration_s=40.0, sets=[("crew", [])]))
+    assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+
+
+@pytest.mark.parametrize("key, value, words", [("p63.mass_pdi", "heavy", "p63.mass_pdi must be a number"),
+                                               ("p63.nope", 1, "nope"),
+                                               ("p63.start", "high gate", "p63.start must be 'pdi'")])
+def test_bad_p63_input_is_one_line(key, value, words):
+    with pytest.raises(InputError, match=words):
+        runner.build_config("apollo11-pdi", sets=[(key, value)])
+
+
+def test_a_p63_override_reaches_the_state():
+    """mass_pdi is the LM's (and the erasable's MASS) at t = 0."""
+    r = runner.Run(runner.build_config("apollo11-pdi", tloss=0, duration_s=4.0, sets=[("crew", []),
+                                                                                     ("p63.mass_pdi", 15000.0)]))
+    assert r.lm.mass_kg == pytest.approx(15000.0)
+    assert r.e.MASS == pytest.approx(15000.0)
+    assert r.e.MODREG == 63 and r.e.WCHPHASE == 0
