@@ -204,6 +204,8 @@ def tloss_words(model) -> str:
                 f"(peak {_g(max(p for _, p in pts))} %)")
     if "sources" in model:
         return f"TLOSS from {len(model['sources'])} counter source(s)"
+    if "rr_cdu" in model:                         # the scenario's word, before validation expands it
+        return "TLOSS from the rendezvous-radar CDUs (2 counter sources)"
     if "bursts" in model:
         b = model["bursts"]
         return f"TLOSS in bursts of {b.get('mct')} MCT every {_g(b.get('period_ms'))} ms"
