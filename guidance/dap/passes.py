@@ -229,13 +229,25 @@ def restart(state: DapState) -> DapState:
 # ----------------------------------------------------------------------------------------------------------
 # the pass
 
+class _Channels:
+    """The words write_axis reads and writes (channels 5 and 6, NEXTP/U/V): a shadow of the DapState in which
+    _jet_program plays the pending T6RUPT writes forward."""
+
+    __slots__ = ("channel5", "channel6", "nextp", "nextu", "nextv")
+
+    def __init__(self, state: DapState):
+        self.channel5, self.channel6 = state.channel5, state.channel6
+        self.nextp, self.nextu, self.nextv = state.nextp, state.nextu, state.nextv
+
+
 def _jet_program(state: DapState, turnon_segment: int | None, writes=()) -> JetProgram:
     events = []
-    shadow = DapState(channel5=state.channel5, channel6=state.channel6, nextp=state.nextp, nextu=state.nextu,
-                      nextv=state.nextv)
-    for counts, index in pending_events(state.t6):
-        write_axis(shadow, index)
-        events.append((counts, shadow.channel5, shadow.channel6))
+    pending = pending_events(state.t6)
+    if pending:
+        shadow = _Channels(state)
+        for counts, index in pending:
+            write_axis(shadow, index)
+            events.append((counts, shadow.channel5, shadow.channel6))
     time6 = None if state.t6.time6 == POSMAX else state.t6.time6
     return JetProgram(state.channel5, state.channel6, time6, tuple(events), turnon_segment, tuple(writes))
 

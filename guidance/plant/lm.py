@@ -599,7 +599,11 @@ class LM:
         vh = sqrt(h0 * h0 + h1 * h1 + h2 * h2)
         c = self._nbc
         g = self.gim
-        xb = (c[1] if c is not None and c[0] is g else sm_to_nb(g))[0]
+        if c is not None and c[0] is g:
+            xb = c[1][0]
+        else:                                   # sm_to_nb(g)[0], the body X row alone (same operations)
+            cm = cos(g[2])
+            xb = (cm * cos(g[1]), sin(g[2]), -cm * sin(g[1]))
         tilt = degrees(acos(max(-1.0, min(1.0, dot(xb, up)))))
         return rn - self.rm, vz, vh, tilt
 

@@ -187,6 +187,7 @@ class RigidBody:
         self.jets = jet_table(p)
         self.t = float(t_s)
         self._q = quaternion_from_dcm(sm_to_nb(tuple(float(a) for a in cdu_rad)))
+        self._dcm_of = None                     # (quaternion, its dcm()) for the attitude last asked about
         self._w = (float(rates_rps[0]), float(rates_rps[1]), float(rates_rps[2]))
         self._on = frozenset()
         self._until = {}
@@ -208,6 +209,7 @@ class RigidBody:
         self._dist_sin = False
         self._thrust = 0.0
         self._mass = None
+        self._mass_fits()
         self._set_mass(mass_kg)
         self._max_step = float(p["MAX_STEP"])
         self._lsb = radians(p["CDU_LSB"])
@@ -297,11 +299,36 @@ class RigidBody:
         self._dist_sin = any(a != 0.0 for a in self._dist_a)
 
     # ----------------------------------------------------------------- mass properties
+    def _mass_fits(self) -> None:
+        """The mass-independent parts of the 1/ACCS fits, in the operation order of one_jet_acceleration,
+        inertia_tensor and engine_lever_m (so _set_mass gives the same floats as those functions)."""
+        p = self.p
+        fits = []
+        for key in ("JACC_FIT_P", "JACC_FIT_Q", "JACC_FIT_R"):
+            a, b, c = p[key]
+            fits.append((a * (pi / 4.0) * _TWO16, c * _TWO16, b * (pi / 4.0)))
+        self._jacc_fits = tuple(fits)
+        s = p["INERTIA_SCALE"]
+        tj = p["TORKJET1_TORQUE"]
+        self._inertia_num = (s[0] * tj, s[1] * tj, s[2] * tj)
+        a, b, c = p["LEVER_FIT"]
+        self._lever_fit = (a * 8.0 * _TWO16, c * _TWO16, b * 8.0)
+        self._fit_range = tuple(p["FIT_MASS_RANGE"])
+        self._products = tuple(p["PRODUCTS_OF_INERTIA"])
+
     def _set_mass(self, mass_kg: float) -> None:
+        # inertia_tensor, _inverse3 and engine_lever_m written out with the per-run constants of _mass_fits
         self._mass = float(mass_kg)
-        self._inertia = inertia_tensor(self._mass, self.p)
+        lo, hi = self._fit_range
+        m = min(max(self._mass, lo), hi)
+        (pa, pc, pb), (qa, qc, qb), (ra, rc, rb) = self._jacc_fits
+        sp, sq, sr = self._inertia_num
+        ixy, ixz, iyz = self._products
+        self._inertia = ((sp / (pa / (m + pc) + pb), ixy, ixz), (ixy, sq / (qa / (m + qc) + qb), iyz),
+                         (ixz, iyz, sr / (ra / (m + rc) + rb)))
         self._inv = _inverse3(self._inertia)
-        self._lever = engine_lever_m(self._mass, self.p)
+        la, lc, lb = self._lever_fit
+        self._lever = (la / (m + lc) + lb) * FT_M
 
     def inertia(self) -> tuple:
         return self._inertia
@@ -399,51 +426,103 @@ class RigidBody:
         (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = self._inertia
         (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = self._inv
 
-        def deriv(q0, q1, q2, q3, ax, ay, az, tx, ty, tz):
-            hx = i00 * ax + i01 * ay + i02 * az
-            hy = i10 * ax + i11 * ay + i12 * az
-            hz = i20 * ax + i21 * ay + i22 * az
-            mx = tx - (ay * hz - az * hy)
-            my = ty - (az * hx - ax * hz)
-            mz = tz - (ax * hy - ay * hx)
-            return (-0.5 * (q1 * ax + q2 * ay + q3 * az),
-                    0.5 * (q0 * ax + q2 * az - q3 * ay),
-                    0.5 * (q0 * ay + q3 * ax - q1 * az),
-                    0.5 * (q0 * az + q1 * ay - q2 * ax),
-                    j00 * mx + j01 * my + j02 * mz,
-                    j10 * mx + j11 * my + j12 * mz,
-                    j20 * mx + j21 * my + j22 * mz)
-
         n = max(1, ceil(span / self._max_step - 1e-9))
         h = span / n
+        hh = 0.5 * h
+        s = h / 6.0
         q0, q1, q2, q3 = self._q
-        const = (cx, cy, cz)
+        ta_x, ta_y, ta_z = tm_x, tm_y, tm_z = tb_x, tb_y, tb_z = cx, cy, cz
+        # classical RK4; the derivative q' = q (x) (0, w) / 2, w' = I^-1 (tau - w x I w) written out per stage
+        fb = None
         for k in range(n):
-            ta = t0 + k * h
             if varying:
-                tau_a = torque(ta)
-                tau_m = torque(ta + 0.5 * h)
-                tau_b = torque(ta + h) if k < n - 1 else torque(te)
-            else:
-                tau_a = tau_m = tau_b = const
+                ta = t0 + k * h
+                ta_x, ta_y, ta_z = torque(ta)
+                tm_x, tm_y, tm_z = torque(ta + 0.5 * h)
+                tb_x, tb_y, tb_z = torque(ta + h) if k < n - 1 else torque(te)
             if has_force:
-                fa = self._rotate_to_sm((q0, q1, q2, q3), fx, fy, fz)
-            k1 = deriv(q0, q1, q2, q3, wx, wy, wz, *tau_a)
-            hh = 0.5 * h
-            k2 = deriv(q0 + hh * k1[0], q1 + hh * k1[1], q2 + hh * k1[2], q3 + hh * k1[3],
-                       wx + hh * k1[4], wy + hh * k1[5], wz + hh * k1[6], *tau_m)
-            k3 = deriv(q0 + hh * k2[0], q1 + hh * k2[1], q2 + hh * k2[2], q3 + hh * k2[3],
-                       wx + hh * k2[4], wy + hh * k2[5], wz + hh * k2[6], *tau_m)
-            k4 = deriv(q0 + h * k3[0], q1 + h * k3[1], q2 + h * k3[2], q3 + h * k3[3],
-                       wx + h * k3[4], wy + h * k3[5], wz + h * k3[6], *tau_b)
-            s = h / 6.0
-            q0 += s * (k1[0] + 2.0 * (k2[0] + k3[0]) + k4[0])
-            q1 += s * (k1[1] + 2.0 * (k2[1] + k3[1]) + k4[1])
-            q2 += s * (k1[2] + 2.0 * (k2[2] + k3[2]) + k4[2])
-            q3 += s * (k1[3] + 2.0 * (k2[3] + k3[3]) + k4[3])
-            wx += s * (k1[4] + 2.0 * (k2[4] + k3[4]) + k4[4])
-            wy += s * (k1[5] + 2.0 * (k2[5] + k3[5]) + k4[5])
-            wz += s * (k1[6] + 2.0 * (k2[6] + k3[6]) + k4[6])
+                # the force in SM at the start of the step: the previous step's end value (same quaternion)
+                fa = self._rotate_to_sm((q0, q1, q2, q3), fx, fy, fz) if fb is None else fb
+            hx = i00 * wx + i01 * wy + i02 * wz
+            hy = i10 * wx + i11 * wy + i12 * wz
+            hz = i20 * wx + i21 * wy + i22 * wz
+            mx = ta_x - (wy * hz - wz * hy)
+            my = ta_y - (wz * hx - wx * hz)
+            mz = ta_z - (wx * hy - wy * hx)
+            d10 = -0.5 * (q1 * wx + q2 * wy + q3 * wz)
+            d11 = 0.5 * (q0 * wx + q2 * wz - q3 * wy)
+            d12 = 0.5 * (q0 * wy + q3 * wx - q1 * wz)
+            d13 = 0.5 * (q0 * wz + q1 * wy - q2 * wx)
+            d14 = j00 * mx + j01 * my + j02 * mz
+            d15 = j10 * mx + j11 * my + j12 * mz
+            d16 = j20 * mx + j21 * my + j22 * mz
+            p0 = q0 + hh * d10
+            p1 = q1 + hh * d11
+            p2 = q2 + hh * d12
+            p3 = q3 + hh * d13
+            bx = wx + hh * d14
+            by = wy + hh * d15
+            bz = wz + hh * d16
+            hx = i00 * bx + i01 * by + i02 * bz
+            hy = i10 * bx + i11 * by + i12 * bz
+            hz = i20 * bx + i21 * by + i22 * bz
+            mx = tm_x - (by * hz - bz * hy)
+            my = tm_y - (bz * hx - bx * hz)
+            mz = tm_z - (bx * hy - by * hx)
+            d20 = -0.5 * (p1 * bx + p2 * by + p3 * bz)
+            d21 = 0.5 * (p0 * bx + p2 * bz - p3 * by)
+            d22 = 0.5 * (p0 * by + p3 * bx - p1 * bz)
+            d23 = 0.5 * (p0 * bz + p1 * by - p2 * bx)
+            d24 = j00 * mx + j01 * my + j02 * mz
+            d25 = j10 * mx + j11 * my + j12 * mz
+            d26 = j20 * mx + j21 * my + j22 * mz
+            p0 = q0 + hh * d20
+            p1 = q1 + hh * d21
+            p2 = q2 + hh * d22
+            p3 = q3 + hh * d23
+            bx = wx + hh * d24
+            by = wy + hh * d25
+            bz = wz + hh * d26
+            hx = i00 * bx + i01 * by + i02 * bz
+            hy = i10 * bx + i11 * by + i12 * bz
+            hz = i20 * bx + i21 * by + i22 * bz
+            mx = tm_x - (by * hz - bz * hy)
+            my = tm_y - (bz * hx - bx * hz)
+            mz = tm_z - (bx * hy - by * hx)
+            d30 = -0.5 * (p1 * bx + p2 * by + p3 * bz)
+            d31 = 0.5 * (p0 * bx + p2 * bz - p3 * by)
+            d32 = 0.5 * (p0 * by + p3 * bx - p1 * bz)
+            d33 = 0.5 * (p0 * bz + p1 * by - p2 * bx)
+            d34 = j00 * mx + j01 * my + j02 * mz
+            d35 = j10 * mx + j11 * my + j12 * mz
+            d36 = j20 * mx + j21 * my + j22 * mz
+            p0 = q0 + h * d30
+            p1 = q1 + h * d31
+            p2 = q2 + h * d32
+            p3 = q3 + h * d33
+            bx = wx + h * d34
+            by = wy + h * d35
+            bz = wz + h * d36
+            hx = i00 * bx + i01 * by + i02 * bz
+            hy = i10 * bx + i11 * by + i12 * bz
+            hz = i20 * bx + i21 * by + i22 * bz
+            mx = tb_x - (by * hz - bz * hy)
+            my = tb_y - (bz * hx - bx * hz)
+            mz = tb_z - (bx * hy - by * hx)
+            d40 = -0.5 * (p1 * bx + p2 * by + p3 * bz)
+            d41 = 0.5 * (p0 * bx + p2 * bz - p3 * by)
+            d42 = 0.5 * (p0 * by + p3 * bx - p1 * bz)
+            d43 = 0.5 * (p0 * bz + p1 * by - p2 * bx)
+            d44 = j00 * mx + j01 * my + j02 * mz
+            d45 = j10 * mx + j11 * my + j12 * mz
+            d46 = j20 * mx + j21 * my + j22 * mz
+            q0 += s * (d10 + 2.0 * (d20 + d30) + d40)
+            q1 += s * (d11 + 2.0 * (d21 + d31) + d41)
+            q2 += s * (d12 + 2.0 * (d22 + d32) + d42)
+            q3 += s * (d13 + 2.0 * (d23 + d33) + d43)
+            wx += s * (d14 + 2.0 * (d24 + d34) + d44)
+            wy += s * (d15 + 2.0 * (d25 + d35) + d45)
+            wz += s * (d16 + 2.0 * (d26 + d36) + d46)
             nq = 1.0 / sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
             q0, q1, q2, q3 = q0 * nq, q1 * nq, q2 * nq, q3 * nq
             if has_force:
@@ -468,7 +547,11 @@ class RigidBody:
 
     def dcm(self) -> tuple:
         """SM -> body matrix: rows = body X, Y, Z in SM (the form guidance.vec.sm_to_nb returns)."""
-        return dcm_from_quaternion(self._q)
+        q = self._q
+        c = self._dcm_of
+        if c is None or c[0] is not q:
+            c = self._dcm_of = (q, dcm_from_quaternion(q))
+        return c[1]
 
     def rates(self) -> tuple:
         """Body rates (P, Q, R) about X, Y, Z, rad/s."""
@@ -527,7 +610,11 @@ class RigidBody:
 
     def thrust_direction_sm(self) -> tuple:
         """Unit DPS thrust direction in SM axes (thrust_direction_body rotated by the attitude)."""
-        return self._rotate_to_sm(self._q, *self.thrust_direction_body())
+        x, y, z = self.thrust_direction_body()
+        c = self.dcm()
+        return (c[0][0] * x + c[1][0] * y + c[2][0] * z,
+                c[0][1] * x + c[1][1] * y + c[2][1] * z,
+                c[0][2] * x + c[1][2] * y + c[2][2] * z)
 
     def angular_momentum_body(self) -> tuple:
         w = self._w
