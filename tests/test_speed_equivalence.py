@@ -30,6 +30,15 @@ History of regenerations (each with the reason, and what was shown to stay the s
   restart_bursts' one entry (31202 at 10.015973 s) gained ``program`` "P66" and ``holders`` (its eight
   core sets and one VAC), a13_sources' two 01466 entries ``program`` "P66" (no holders: not a pool
   alarm); hold_rod_const10 and ramp_profile (no alarm) are byte-identical.
+- issue 14 (speed of the rigid body): the rigid body's longest RK4 step MAX_STEP went from 0.01 s to 0.1 s
+  (guidance/plant/data/rigidbody.toml), so each piece between jet/gimbal events and plant steps is one RK4
+  step.  Shown: in every case the detail traces of the two steps are record for record identical except
+  the one ``touchdown`` record's floats (vz within 1.4e-13 m/s, vh within 1.5e-10 m/s, tilt within 1.1e-9
+  deg; ramp_profile, which has no touchdown, is unchanged), so only ``trace_sha256`` and
+  ``schedule_sha256`` of hold_rod_const10, restart_bursts and a13_sources changed; both summaries, record
+  counts, kinds, head and tail are the same for every case.  The fixtures before this change are kept in
+  tests/fixtures/speed/rk4_10ms/, and ``test_old_rk4_step_reproduces_the_fixtures_before_issue_14`` shows
+  that MAX_STEP = 0.01 reproduces them byte for byte.
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
@@ -91,10 +100,25 @@ def observe(name: str) -> dict:
 import pytest  # noqa: E402
 
 
+OLD_STEP_FIXTURES = FIXTURES / "rk4_10ms"
+"""The fixtures as they were before issue 14 changed the rigid body's MAX_STEP from 0.01 s to 0.1 s."""
+
+
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_byte_identical(name):
-    want = json.loads((FIXTURES / f"{name}.json").read_text())
-    got = observe(name)
+    _assert_same(observe(name), json.loads((FIXTURES / f"{name}.json").read_text()))
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "hold_rod_const10" else pytest.mark.slow)
+                                  for n in sorted(CASES)])
+def test_old_rk4_step_reproduces_the_fixtures_before_issue_14(name, monkeypatch):
+    from guidance.plant import jets
+    jets.load_rigidbody_data()                              # parsed once; then the table the plant copies
+    monkeypatch.setitem(jets._DATA, "MAX_STEP", 0.01)
+    _assert_same(observe(name), json.loads((OLD_STEP_FIXTURES / f"{name}.json").read_text()))
+
+
+def _assert_same(got: dict, want: dict) -> None:
     assert got["summary_off"] == want["summary_off"]
     assert got["summary_on"] == want["summary_on"]
     assert got["trace_records"] == want["trace_records"]

@@ -18,11 +18,13 @@ Model (dap.md 14; constants and sources in guidance/plant/data/rigidbody.toml, j
   disturb.   tau_d,i(t) = c_i + A_i sin(2 pi t / T_i + phi_i) per body axis (closed-loop validation torque).
 Integration: between events the jet torque is constant and the gimbal angle linear in time; advance() splits
 at every jet turn-off time, gimbal-limit arrival and its own end time (so 10-ms and 0.625-ms DAP events are
-exact), and integrates each piece with classical RK4 in equal steps <= MAX_STEP (0.01 s).  Deterministic:
-the same calls give identical floats.  Verified (tests/guidance/plant/test_plant_rigidbody.py): constant
-torque from rest matches 1/2 alpha t^2 to 1e-12; torque-free tumbling of an asymmetric body keeps |H| and
-kinetic energy to 1e-10 relative over 100 s; against a 0.5-ms reference step the attitude differs by
-< 1e-10 rad after a 20-s sequence of jets, gimbal drives and disturbance.
+exact), and integrates each piece with classical RK4 in equal steps <= MAX_STEP (rigidbody.toml: 0.1 s, so
+a machine run, whose LM plant advances in steps <= 0.1 s, takes one RK4 step per piece; MAX_STEP = 0.01, the
+value before issue 14, reproduces the earlier runs bit for bit).  Deterministic: the same calls give
+identical floats.  Verified (tests/guidance/plant/test_plant_rigidbody.py): constant torque from rest
+matches 1/2 alpha t^2 to 1e-12; torque-free tumbling of an asymmetric body keeps |H| and kinetic energy to
+1e-10 relative over 100 s; against a 0.5-ms reference step the attitude differs by < 3e-10 (0.01-s step:
+< 1e-12) after a 20-s sequence of jets, gimbal drives and disturbance.
 
 Conventions the DAP side must respect:
   body axes   X = P (yaw in LM usage; up, along the DPS thrust), Y = Q (pitch), Z = R (roll); rates and

@@ -131,7 +131,8 @@ def test_channel_writes_and_t6_style_turn_off():
 
 def test_single_jet_translation_and_rotation_from_its_lever_arm():
     # jet 1 (B4U, quad 4 at (h, a, a), thrust -X): impulse -F t along X, moment (0, -F a, +F a)
-    rb = RigidBody(mass_kg=M)
+    # (the impulse is the trapezoid rule over the RK4 steps: 0.01-s steps here, for its tilt terms below)
+    rb = RigidBody(mass_kg=M, params={"MAX_STEP": 0.01})
     i = rb.inertia()
     t = 0.05
     rb.set_jets({1})
@@ -146,6 +147,15 @@ def test_single_jet_translation_and_rotation_from_its_lever_arm():
     # SM components -F ar t^3 / 6 (Y) and +F aq t^3 / 6 (Z) (impulse integrated by the trapezoid rule: 2 %)
     assert imp[1] == pytest.approx(-F * ar * t ** 3 / 6, rel=0.03)
     assert imp[2] == pytest.approx(F * aq * t ** 3 / 6, rel=0.03)
+    # one 0.05-s step (the default MAX_STEP): the trapezoid over the end points gives F theta t / 2
+    # = 3/2 of the exact F theta t / 3 tilt term (theta = a t^2 / 2), the along-X impulse is unchanged
+    rb = RigidBody(mass_kg=M)
+    rb.set_jets({1})
+    rb.advance(t)
+    imp = rb.last_rcs_impulse_sm
+    assert imp[0] == pytest.approx(-F * t, rel=1e-6)
+    assert imp[1] == pytest.approx(-F * ar * t ** 3 / 4, rel=1e-6)
+    assert imp[2] == pytest.approx(F * aq * t ** 3 / 4, rel=1e-6)
     # jet 4 (A4R, thrust -Y at (h, a, a)): moment (F a, 0, -F h)
     rb = RigidBody(mass_kg=M)
     rb.set_jets({4})
@@ -167,15 +177,17 @@ def test_couple_gives_no_translation():
 
 # ----------------------------------------------------------------- torque-free motion
 
-def test_torque_free_asymmetric_body_conserves_momentum_and_energy():
-    rb = RigidBody(params={"PRODUCTS_OF_INERTIA": [400.0, -250.0, 300.0]}, mass_kg=M,
+@pytest.mark.parametrize("step, tol_h", [(0.01, 1e-12), (0.1, 1e-9)])    # measured 5.4e-14, 5.6e-10
+def test_torque_free_asymmetric_body_conserves_momentum_and_energy(step, tol_h):
+    # tumbling at ~0.35 rad/s for 100 s (1,000 or 10,000 RK4 steps): |H| in SM and T stay put
+    rb = RigidBody(params={"PRODUCTS_OF_INERTIA": [400.0, -250.0, 300.0], "MAX_STEP": step}, mass_kg=M,
                    cdu_rad=(0.2, -0.1, 0.3), rates_rps=(0.15, -0.25, 0.2))
     h0 = rb.angular_momentum_sm()
     e0 = rb.kinetic_energy()
     rb.advance(100.0)
     h1 = rb.angular_momentum_sm()
-    assert norm([a - b for a, b in zip(h1, h0)]) <= 1e-10 * norm(h0)
-    assert abs(rb.kinetic_energy() - e0) <= 1e-10 * e0
+    assert norm([a - b for a, b in zip(h1, h0)]) <= tol_h * norm(h0)
+    assert abs(rb.kinetic_energy() - e0) <= 1e-11 * e0
     assert rb.rates() != (0.15, -0.25, 0.2)         # the rates did change (intermediate-axis tumbling)
 
 
@@ -255,12 +267,13 @@ def test_constant_and_sinusoidal_disturbance():
     rb.advance(3.0)
     i = rb.inertia()
     assert close(rb.rates(), (0.0, 0.0, 50.0 * 3.0 / i[2][2]), 1e-15)
-    rb = RigidBody(mass_kg=M)
-    rb.set_disturbance(amplitude_nm=(30.0, 0.0, 0.0), period_s=(7.0, 0.0, 0.0))
-    rb.advance(3.0)
     wp = 30.0 * 7.0 / (2 * pi * i[0][0]) * (1 - cos(2 * pi * 3.0 / 7.0))
-    assert rb.rates()[0] == pytest.approx(wp, rel=1e-10)
-    assert rb.rates()[1:] == (0.0, 0.0)
+    for step, tol in ((0.01, 1e-10), (0.1, 1e-7)):          # RK4 on the sinusoid: measured 2.3e-12, 2.3e-8
+        rb = RigidBody(mass_kg=M, params={"MAX_STEP": step})
+        rb.set_disturbance(amplitude_nm=(30.0, 0.0, 0.0), period_s=(7.0, 0.0, 0.0))
+        rb.advance(3.0)
+        assert rb.rates()[0] == pytest.approx(wp, rel=tol)
+        assert rb.rates()[1:] == (0.0, 0.0)
     with pytest.raises(ValueError):
         rb.set_disturbance(amplitude_nm=(1.0, 0.0, 0.0))
 
@@ -333,9 +346,44 @@ def _scripted(step):
 
 
 def test_accuracy_against_a_fine_step():
-    a, b = _scripted(0.01), _scripted(0.0005)
-    assert close(a.attitude(), b.attitude(), 1e-10)
-    assert close(a.rates(), b.rates(), 1e-12)
+    # 20 s of jets (T6-style off times), gimbal drives, products of inertia and a disturbance, advanced in
+    # 0.1-s calls as the LM plant does; measured: 0.01 s 1.2e-13 / 3.5e-15, 0.1 s (default) 2.9e-10 / 1.5e-11
+    ref = _scripted(0.0005)
+    a = _scripted(0.01)
+    assert close(a.attitude(), ref.attitude(), 1e-12)
+    assert close(a.rates(), ref.rates(), 1e-13)
+    b = _scripted(RigidBody().p["MAX_STEP"])
+    assert RigidBody().p["MAX_STEP"] == 0.1
+    assert close(b.attitude(), ref.attitude(), 1e-9)
+    assert close(b.rates(), ref.rates(), 5e-11)
+
+
+def test_one_rk4_step_per_piece_at_the_default_step():
+    # constant torque c about the principal axis Z from a rate w0: w = w0 + (c / I) t and, from zero gimbal
+    # angles, the middle gimbal MGA = w0 t + c t^2 / (2 I) (a rotation about body Z is the middle gimbal there)
+    rb = RigidBody(mass_kg=M, rates_rps=(0.0, 0.0, 0.01))
+    rb.set_disturbance(constant_nm=(0.0, 0.0, 40.0))
+    izz = rb.inertia()[2][2]
+    for k in range(1, 21):                                 # 2 s in 0.1-s calls: one RK4 step each
+        rb.advance(0.1 * k)
+    t = rb.t
+    assert rb.rates() == pytest.approx((0.0, 0.0, 0.01 + 40.0 / izz * t), abs=1e-16)
+    assert rb.imu_gimbal_angles()[2] == pytest.approx(0.01 * t + 40.0 / (2 * izz) * t * t, abs=1e-13)
+    # no torque: a principal-axis spin keeps its rate exactly and turns by w t
+    rb = RigidBody(mass_kg=M, rates_rps=(0.02, 0.0, 0.0))
+    for k in range(1, 51):
+        rb.advance(0.1 * k)
+    assert rb.rates() == (0.02, 0.0, 0.0)
+    assert rb.imu_gimbal_angles()[0] == pytest.approx(0.02 * rb.t, abs=1e-13)
+    # a jet pulse inside one 0.1-s call: two pieces (the off time splits the step), the rate change is the
+    # pulse's angular impulse 2 F a x 13.75 ms / I_xx, and the angle after it grows at the new rate
+    rb = RigidBody(mass_kg=M)
+    rb.set_jets({4, 12}, until_s={4: 0.01375, 12: 0.01375})
+    rb.advance(0.1)
+    alpha = 2 * FA / rb.inertia()[0][0]
+    assert rb.rates()[0] == pytest.approx(alpha * 0.01375, rel=1e-13)
+    theta = 0.5 * alpha * 0.01375 ** 2 + alpha * 0.01375 * (0.1 - 0.01375)
+    assert rb.imu_gimbal_angles()[0] == pytest.approx(theta, rel=1e-12)
 
 
 def test_deterministic():
