@@ -78,12 +78,10 @@ class Dap:
 
     # ------------------------------------------------------------------ costs
     def ticks(self, segments) -> int:
-        t = self._ticks
-        return sum(t[s] for s in segments)
+        return sum(map(self._ticks.__getitem__, segments))
 
     def mct(self, segments) -> int:
-        c = self._mct
-        return sum(c[s] for s in segments)
+        return sum(map(self._mct.__getitem__, segments))
 
     # ------------------------------------------------------------------ inputs
     def cdu_counts(self) -> tuple:

@@ -60,11 +60,14 @@ def word4_to_counts(word: int) -> int:
     return trunc(word * C.SENSOR_WORD / 16384)
 
 
+_SENSOR_WORD = C.SENSOR_WORD
+
+
 def tjetlaw(e: float, edot: float, law: AxisLaw, flat: float, zone3lim: float, tj_now: int,
             sensetyp: int = 0) -> TjetResult:
     """One TJETLAW call.  tj_now is the axis's TJ after RATELOOP (the Zone-4 JETSON test)."""
-    e = quantise_e(e)
-    edot = quantise_edot(edot)
+    e = trunc(round(e / _E_LSB, 9)) * _E_LSB                  # quantise_e, quantise_edot written out
+    edot = trunc(round(edot / _EDOT_LSB, 9)) * _EDOT_LSB
     negedot = edot <= 0.0
     s = 1 if negedot else 0
     if negedot:
@@ -72,10 +75,11 @@ def tjetlaw(e: float, edot: float, law: AxisLaw, flat: float, zone3lim: float, t
     rotsense = -1 if negedot else 1
     numbert = 4
     firefct = 0.0
+    accsw = law.accsw
 
     def finish(tjet_word: int, zone: str, segment: str, rot: int, nbt: int, ff: float) -> TjetResult:
-        counts = word4_to_counts(tjet_word) * rot
-        if counts * law.accsw > 0:
+        counts = trunc(tjet_word * _SENSOR_WORD / 16384) * rot          # word4_to_counts
+        if counts * accsw > 0:
             nbt = 4
         return TjetResult(counts, nbt, ff, zone, segment, negedot)
 

@@ -358,33 +358,42 @@ class RigidBody:
         if mass_kg is not None and float(mass_kg) != self._mass:
             self._set_mass(mass_kg)
         imp = [0.0, 0.0, 0.0]
+        lim = self._lim
+        gim = self._gim
         while self.t < t_s:
             t0 = self.t
             te = float(t_s)
-            for tu in self._until.values():
-                if tu < te:
-                    te = tu
-            rp, rr = self._gimbal_rates()
+            until = self._until
+            if until:
+                for tu in until.values():
+                    if tu < te:
+                        te = tu
             limit_axis = None
-            for i, r in ((0, rp), (1, rr)):
-                if r != 0.0:
-                    target = self._lim if r > 0.0 else -self._lim
-                    tl = t0 + (target - self._gim[i]) / r
-                    if tl < te:
-                        te = tl
-                        limit_axis = i
+            if self._drive == (0, 0):
+                rp = rr = 0.0                          # as _gimbal_rates gives for no drive
+            else:
+                rp, rr = self._gimbal_rates()
+                for i, r in ((0, rp), (1, rr)):
+                    if r != 0.0:
+                        target = lim if r > 0.0 else -lim
+                        tl = t0 + (target - gim[i]) / r
+                        if tl < te:
+                            te = tl
+                            limit_axis = i
             self._integrate(t0, te, rp, rr, imp)
-            self._gim[0] = min(max(self._gim[0] + rp * (te - t0), -self._lim), self._lim)
-            self._gim[1] = min(max(self._gim[1] + rr * (te - t0), -self._lim), self._lim)
+            dt = te - t0
+            gim[0] = min(max(gim[0] + rp * dt, -lim), lim)
+            gim[1] = min(max(gim[1] + rr * dt, -lim), lim)
             if limit_axis is not None:
-                self._gim[limit_axis] = self._lim if (rp, rr)[limit_axis] > 0.0 else -self._lim
+                gim[limit_axis] = lim if (rp, rr)[limit_axis] > 0.0 else -lim
             self.t = te
-            expired = [j for j, tu in self._until.items() if tu <= te]
-            if expired:
-                for j in expired:
-                    del self._until[j]
-                self._on = self._on - frozenset(expired)
-                self._jets_changed()
+            if until:
+                expired = [j for j, tu in until.items() if tu <= te]
+                if expired:
+                    for j in expired:
+                        del until[j]
+                    self._on = self._on - frozenset(expired)
+                    self._jets_changed()
         self.last_rcs_impulse_sm = (imp[0], imp[1], imp[2])
 
     def _integrate(self, t0: float, te: float, rp: float, rr: float, imp: list) -> None:
