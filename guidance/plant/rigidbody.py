@@ -63,9 +63,9 @@ Mass changes between advance() calls change I with the rates held (no jet-dampin
 """
 from __future__ import annotations
 
-from math import ceil, pi, radians, sin, sqrt
+from math import atan2, ceil, pi, radians, sin, sqrt
 
-from ..vec import nb_to_cdu, sm_to_nb, wrap_pi
+from ..vec import sm_to_nb
 from .jets import jet_table, load_rigidbody_data, net_force_torque
 
 __all__ = ["RigidBody", "one_jet_acceleration", "inertia_tensor", "engine_lever_m", "quaternion_from_dcm",
@@ -571,8 +571,12 @@ class RigidBody:
     def imu_gimbal_angles(self) -> tuple:
         """Exact IMU gimbal angles (OGA, IGA, MGA) = (CDUX, CDUY, CDUZ), rad, each in [-pi, pi)."""
         x, y, z = self.dcm()
-        o, i, m = nb_to_cdu(x, y, z)
-        return (wrap_pi(o), wrap_pi(i), wrap_pi(m))
+        # nb_to_cdu and wrap_pi written out (the same operations)
+        x1 = x[1]
+        m = atan2(x1, sqrt(max(0.0, 1.0 - x1 * x1)))
+        i = atan2(-x[2], x[0])
+        o = atan2(-z[1], y[1])
+        return ((o + pi) % _TWO_PI - pi, (i + pi) % _TWO_PI - pi, (m + pi) % _TWO_PI - pi)
 
     def cdu_angles(self) -> tuple:
         """CDU readings (rad): the gimbal angles quantised to CDU_LSB as LM.cdus() does."""

@@ -430,3 +430,14 @@ def test_dap_sign_conventions_close_the_loop():
     assert all(abs(x) < radians(0.5) for x in rb.rates())
     # the gimbal has trimmed the offset: the thrust points near the centre of mass
     assert abs(degrees(rb.gimbal_angles()[0]) - 0.5) < 0.1 and abs(degrees(rb.gimbal_angles()[1]) + 0.4) < 0.1
+
+
+@settings(max_examples=60, deadline=None)
+@given(q=st.tuples(*[st.floats(-1.0, 1.0)] * 4).filter(lambda q: sum(x * x for x in q) > 1e-3))
+def test_gimbal_angles_are_exactly_nb_to_cdu_of_the_dcm(q):
+    # imu_gimbal_angles writes nb_to_cdu and wrap_pi out: the same floats, bit for bit
+    from guidance.vec import nb_to_cdu, wrap_pi
+    n = sqrt(sum(x * x for x in q))
+    rb = RigidBody(mass_kg=M)
+    rb._q = tuple(x / n for x in q)
+    assert rb.imu_gimbal_angles() == tuple(wrap_pi(a) for a in nb_to_cdu(*rb.dcm()))
