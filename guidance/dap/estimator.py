@@ -63,6 +63,11 @@ def rateloop(state: DapState):
     return tuple(credits), path
 
 
+_RATE_LIMIT = C.RATE_LIMIT_RADPS
+_RAD_PER_COUNT = cdu_to_rad(1)
+_PERIOD = C.DAP_PERIOD_S
+
+
 def _limit(x: float) -> float:
     lim = C.RATE_LIMIT_RADPS
     return lim if x > lim else (-lim if x < -lim else x)
@@ -77,33 +82,40 @@ def backp(state: DapState, credits, m_matrix):
     jetrate = (cp * jp, (cu - cv) * jq, (cu + cv) * jr)
     state.jetrate = list(jetrate)
     aosterm = (0.0, state.aosterm[0], state.aosterm[1])
+    traped = state.traped
     for a in range(3):
-        state.traped[a] -= 0.5 * (jetrate[a] + aosterm[a])
-    dx = cdu_difference(state.sample[0], state.cdu_old[0])
-    dy = cdu_difference(state.sample[1], state.cdu_old[1])
-    dz = cdu_difference(state.sample[2], state.cdu_old[2])
-    state.cdu_old = list(state.sample)
+        traped[a] -= 0.5 * (jetrate[a] + aosterm[a])
+    sample, old = state.sample, state.cdu_old
+    dx = cdu_difference(sample[0], old[0])
+    dy = cdu_difference(sample[1], old[1])
+    dz = cdu_difference(sample[2], old[2])
+    state.cdu_old = list(sample)
     m11, m21, m22, m31, m32 = m_matrix
     sums = (dx + m11 * dy, m21 * dy + m22 * dz, m31 * dy + m32 * dz)   # counts per 0.1 s
     measured = []
-    for a, s in enumerate(sums):
+    omega = state.omega
+    lim = _RATE_LIMIT
+    for a in range(3):
+        s = sums[a]
         # SUBDIVDE: a non-zero high word (|sum| >= 1 count) takes the overflow test (spec 12.4: +3/+4)
         if s >= 1.0:
             path.append("SUBDIVDE_POS")
         elif s <= -1.0:
             path.append("SUBDIVDE_NEG")
-        rate = _limit(cdu_to_rad(s) / C.DAP_PERIOD_S)
+        rate = s * _RAD_PER_COUNT / _PERIOD                 # _limit(cdu_to_rad(s) / DAP_PERIOD_S) written out
+        rate = lim if rate > lim else (-lim if rate < -lim else rate)
         measured.append(rate)
-        state.traped[a] = _limit(state.traped[a] + rate - state.omega[a])
+        x = traped[a] + rate - omega[a]
+        traped[a] = lim if x > lim else (-lim if x < -lim else x)
     path.append("BACKP_TRAPS")
     traps = [False, False, False]
     for a in range(3):
-        if abs(state.traped[a]) >= TRAP_LIMIT_RADPS:
+        if abs(traped[a]) >= TRAP_LIMIT_RADPS:
             traps[a] = True
             n_old = state.ntraps[a]
-            delta = state.traped[a] / n_old
-            state.traped[a] = 0.0
-            state.omega[a] = _limit(state.omega[a] + delta)
+            delta = traped[a] / n_old
+            traped[a] = 0.0
+            omega[a] = _limit(omega[a] + delta)
             state.ntraps[a] = C.LMOMEGAN
             if a > 0:
                 state.aos[a - 1] += delta / ((n_old + C.LMKAOSN) * C.DAP_PERIOD_S)
@@ -111,7 +123,8 @@ def backp(state: DapState, credits, m_matrix):
             else:
                 path.append("TRAP_P")
         state.ntraps[a] += 1
-        state.omega[a] = _limit(state.omega[a] + jetrate[a] + aosterm[a])
+        x = omega[a] + jetrate[a] + aosterm[a]
+        omega[a] = lim if x > lim else (-lim if x < -lim else x)
     return tuple(traps), tuple(measured), path
 
 

@@ -19,8 +19,8 @@ rate command (stick out of detent), minimum-impulse mode, translation, docked an
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from math import pi
+from typing import NamedTuple
 
 from .accs import one_over_accs
 from .constants import C
@@ -49,8 +49,7 @@ DEADBANDS = {
 }
 
 
-@dataclass(frozen=True)
-class PassInputs:
+class PassInputs(NamedTuple):
     """What one T5RUPT pass reads from outside the DAP erasable.
 
     cdu: CDUX, CDUY, CDUZ counts (two's complement at pi, 0..32767) as PAXIS samples them.
@@ -79,8 +78,7 @@ class PassInputs:
     jask_in_progress: bool = False
 
 
-@dataclass(frozen=True)
-class JetProgram:
+class JetProgram(NamedTuple):
     """The RCS jets after a pass.
 
     channel5, channel6: the words the pass left written (the plant's jets from now on).
@@ -102,8 +100,7 @@ class JetProgram:
     writes: tuple = ()
 
 
-@dataclass(frozen=True)
-class GimbalCommand:
+class GimbalCommand(NamedTuple):
     """Trim-gimbal drives after a pass: drive (Q, R), each +1 (channel 12 bit 10 / bit 12, +pitch/+roll bell
     motion), -1 (bit 9 / bit 11) or 0; timer (QGIMTIMR, RGIMTIMR) in passes before PRETIMCK stops a drive
     (None: inactive); channel12: bits 9-12 as written."""
@@ -112,8 +109,7 @@ class GimbalCommand:
     channel12: int
 
 
-@dataclass(frozen=True)
-class PassResult:
+class PassResult(NamedTuple):
     """One T5RUPT pass.
 
     kind: "PAXIS" (a DAP pass), "DAPIDLER", "STARTDAP" (the idler started the DAP), "SHUTDOWN" (CHEKBITS
@@ -139,8 +135,7 @@ class PassResult:
     bailout: int | None = None
 
 
-@dataclass(frozen=True)
-class T6Result:
+class T6Result(NamedTuple):
     """One T6RUPT: its cost segments, the channel words after it, TIME6 counts to the next T6RUPT (None: the
     list is empty and TIME6 = POSMAX), and the axis index it served (0 P, 4 U, 13 V)."""
     segments: tuple
