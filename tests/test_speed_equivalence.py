@@ -38,7 +38,10 @@ History of regenerations (each with the reason, and what was shown to stay the s
   ``schedule_sha256`` of hold_rod_const10, restart_bursts and a13_sources changed; both summaries, record
   counts, kinds, head and tail are the same for every case.  The fixtures before this change are kept in
   tests/fixtures/speed/rk4_10ms/, and ``test_old_rk4_step_reproduces_the_fixtures_before_issue_14`` shows
-  that MAX_STEP = 0.01 reproduces them byte for byte.
+  that MAX_STEP = 0.01 reproduces them byte for byte.  (When a later change regenerates the fixtures for
+  another reason, the rk4_10ms copies are regenerated the same way with MAX_STEP = 0.01 set in
+  guidance/plant/data/rigidbody.toml, after checking that the new fixtures differ from them only where the
+  MAX_STEP change moves things: ``trace_sha256`` and ``schedule_sha256`` of the cases with a touchdown.)
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
