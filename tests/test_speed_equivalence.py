@@ -35,6 +35,21 @@ History of regenerations (each with the reason, and what was shown to stay the s
   (STARTP66, 2.41-2.82 s) in all four cases); the
   traces and every other summary field are unchanged (the old summaries equal the new ones with the key
   removed).
+- issue 14 (speed of the rigid body): the rigid body's longest RK4 step MAX_STEP went from 0.01 s to 0.1 s
+  (guidance/plant/data/rigidbody.toml), so each piece between jet/gimbal events and plant steps is one RK4
+  step.  Shown: in every case the detail traces of the two steps are record for record identical except
+  the one ``touchdown`` record's floats (vz within 1.4e-13 m/s, vh within 1.5e-10 m/s, tilt within 1.1e-9
+  deg; ramp_profile, which has no touchdown, is unchanged), so only ``trace_sha256`` and
+  ``schedule_sha256`` of hold_rod_const10, restart_bursts and a13_sources changed; both summaries, record
+  counts, kinds, head and tail are the same for every case.  The fixtures before this change are kept in
+  tests/fixtures/speed/rk4_10ms/, and ``test_old_rk4_step_reproduces_the_fixtures_before_issue_14`` shows
+  that MAX_STEP = 0.01 reproduces them byte for byte.  (When a later change regenerates the fixtures for
+  another reason, the rk4_10ms copies are regenerated the same way with MAX_STEP = 0.01 set in
+  guidance/plant/data/rigidbody.toml, after checking that the new fixtures differ from them only where the
+  MAX_STEP change moves things: ``trace_sha256`` and ``schedule_sha256`` of the cases with a touchdown.)
+- 2026-12-22, merging the two changes above: both sets (tests/fixtures/speed/ at MAX_STEP 0.1 and the
+  rk4_10ms copies at 0.01) regenerated on the merged tree; each equals its own branch's set with the
+  summaries' ``phases`` key removed (traces unchanged), so the two changes are independent.
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
@@ -96,10 +111,25 @@ def observe(name: str) -> dict:
 import pytest  # noqa: E402
 
 
+OLD_STEP_FIXTURES = FIXTURES / "rk4_10ms"
+"""The fixtures as they were before issue 14 changed the rigid body's MAX_STEP from 0.01 s to 0.1 s."""
+
+
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_byte_identical(name):
-    want = json.loads((FIXTURES / f"{name}.json").read_text())
-    got = observe(name)
+    _assert_same(observe(name), json.loads((FIXTURES / f"{name}.json").read_text()))
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "hold_rod_const10" else pytest.mark.slow)
+                                  for n in sorted(CASES)])
+def test_old_rk4_step_reproduces_the_fixtures_before_issue_14(name, monkeypatch):
+    from guidance.plant import jets
+    jets.load_rigidbody_data()                              # parsed once; then the table the plant copies
+    monkeypatch.setitem(jets._DATA, "MAX_STEP", 0.01)
+    _assert_same(observe(name), json.loads((OLD_STEP_FIXTURES / f"{name}.json").read_text()))
+
+
+def _assert_same(got: dict, want: dict) -> None:
     assert got["summary_off"] == want["summary_off"]
     assert got["summary_on"] == want["summary_on"]
     assert got["trace_records"] == want["trace_records"]

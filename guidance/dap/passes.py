@@ -19,8 +19,8 @@ rate command (stick out of detent), minimum-impulse mode, translation, docked an
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from math import pi
+from typing import NamedTuple
 
 from .accs import one_over_accs
 from .constants import C
@@ -49,8 +49,7 @@ DEADBANDS = {
 }
 
 
-@dataclass(frozen=True)
-class PassInputs:
+class PassInputs(NamedTuple):
     """What one T5RUPT pass reads from outside the DAP erasable.
 
     cdu: CDUX, CDUY, CDUZ counts (two's complement at pi, 0..32767) as PAXIS samples them.
@@ -79,8 +78,7 @@ class PassInputs:
     jask_in_progress: bool = False
 
 
-@dataclass(frozen=True)
-class JetProgram:
+class JetProgram(NamedTuple):
     """The RCS jets after a pass.
 
     channel5, channel6: the words the pass left written (the plant's jets from now on).
@@ -102,8 +100,7 @@ class JetProgram:
     writes: tuple = ()
 
 
-@dataclass(frozen=True)
-class GimbalCommand:
+class GimbalCommand(NamedTuple):
     """Trim-gimbal drives after a pass: drive (Q, R), each +1 (channel 12 bit 10 / bit 12, +pitch/+roll bell
     motion), -1 (bit 9 / bit 11) or 0; timer (QGIMTIMR, RGIMTIMR) in passes before PRETIMCK stops a drive
     (None: inactive); channel12: bits 9-12 as written."""
@@ -112,8 +109,7 @@ class GimbalCommand:
     channel12: int
 
 
-@dataclass(frozen=True)
-class PassResult:
+class PassResult(NamedTuple):
     """One T5RUPT pass.
 
     kind: "PAXIS" (a DAP pass), "DAPIDLER", "STARTDAP" (the idler started the DAP), "SHUTDOWN" (CHEKBITS
@@ -139,8 +135,7 @@ class PassResult:
     bailout: int | None = None
 
 
-@dataclass(frozen=True)
-class T6Result:
+class T6Result(NamedTuple):
     """One T6RUPT: its cost segments, the channel words after it, TIME6 counts to the next T6RUPT (None: the
     list is empty and TIME6 = POSMAX), and the axis index it served (0 P, 4 U, 13 V)."""
     segments: tuple
@@ -229,13 +224,25 @@ def restart(state: DapState) -> DapState:
 # ----------------------------------------------------------------------------------------------------------
 # the pass
 
+class _Channels:
+    """The words write_axis reads and writes (channels 5 and 6, NEXTP/U/V): a shadow of the DapState in which
+    _jet_program plays the pending T6RUPT writes forward."""
+
+    __slots__ = ("channel5", "channel6", "nextp", "nextu", "nextv")
+
+    def __init__(self, state: DapState):
+        self.channel5, self.channel6 = state.channel5, state.channel6
+        self.nextp, self.nextu, self.nextv = state.nextp, state.nextu, state.nextv
+
+
 def _jet_program(state: DapState, turnon_segment: int | None, writes=()) -> JetProgram:
     events = []
-    shadow = DapState(channel5=state.channel5, channel6=state.channel6, nextp=state.nextp, nextu=state.nextu,
-                      nextv=state.nextv)
-    for counts, index in pending_events(state.t6):
-        write_axis(shadow, index)
-        events.append((counts, shadow.channel5, shadow.channel6))
+    pending = pending_events(state.t6)
+    if pending:
+        shadow = _Channels(state)
+        for counts, index in pending:
+            write_axis(shadow, index)
+            events.append((counts, shadow.channel5, shadow.channel6))
     time6 = None if state.t6.time6 == POSMAX else state.t6.time6
     return JetProgram(state.channel5, state.channel6, time6, tuple(events), turnon_segment, tuple(writes))
 
