@@ -63,6 +63,41 @@ class Erasable:
     STEERSW: bool = True
     ONEJACC: tuple = (0.0407, 0.0410, 0.0342)  # 1JACC P, Q, R per jet, rad/s^2 (1/ACCS)
 
+    # --- R12, the landing radar (SERVICER MUNRETRN .. CONTSERV, LRHJOB/LRVJOB/RDGIMS; guidance/lr.py) ---
+    XORFLG: bool = False       # below 30,000 ft (30KCHK done)
+    READLR: bool = False       # Luminary 099: LR reading enabled (35KCHK)
+    NOLRREAD: bool = False     # LR reading inhibited (during the antenna repositioning)
+    NO511FLG: bool = False     # no antenna-position check (PROCEED on alarm 523)
+    PSTHIGAT: bool = False     # past high gate (HIGATASK)
+    LPOS2FLG: bool = False     # antenna in position 2 (POSGOOD)
+    RNGEDBIT: bool = False     # altitude measurement made this cycle
+    VELDABIT: bool = False     # velocity measurement made this cycle
+    READVEL: bool = False      # velocity reading wanted (VALTCHK)
+    VXINH: bool = False        # skip the next X velocity update
+    R12RDBIT: bool = True      # Luminary 210: the R12READ readings are through (R12THRU?)
+    HFLSHFLG: bool = False     # ALT FAIL lamp bit
+    VFLSHFLG: bool = False     # VEL FAIL lamp bit
+    HMEAS: float = 0.0         # m, slant range along the altitude beam (LRHJOB)
+    MKTIME: int = 0            # cs, PIPTIME1 of the altitude reading
+    VMEAS: float = 0.0         # m/s, surface-relative velocity along the VSELECT beam axis (LRVJOB)
+    DELTAH: float = 0.0        # m, radar altitude - HCALC (noun 68)
+    LRVTIME: int = 0           # cs, RDGIMS time
+    LRCDU: tuple = ZERO        # LRXCDU, LRYCDU, LRZCDU at RDGIMS (rad, OGA IGA MGA)
+    PIPTEM: tuple = (0, 0, 0)  # PIPA counters at RDGIMS, pulses
+    VSELECT: int = 0           # velocity beam axis: 0 Z, 1 Y, 2 X
+    STILBADH: int = 0          # good altitude readings still to wait for after bad data
+    STILBADV: int = 0
+    LRLCTR: int = 0            # altitude tests made / at the last failure (L, R), velocity (M, S)
+    LRRCTR: int = 0
+    LRMCTR: int = 0
+    LRSCTR: int = 0
+    LRPOS: int = 2             # the antenna position the beam vectors are for (SETPOS1 / SETPOS2)
+    CTR511: int = 4            # Luminary 210 511CTR: passes without one position discrete before alarm 511
+    HBEAMNB: tuple = (-1.0, 0.0, 0.0)   # altitude beam in NB (SETPOS)
+    VXBEAMNB: tuple = UNITX    # velocity beam axes in NB (SETPOS)
+    VYBEAMNB: tuple = (0.0, 1.0, 0.0)
+    VZBEAMNB: tuple = (0.0, 0.0, 1.0)
+
     # --- P66 (LLGE / SERVICER P66 code) ---
     VDGVERT: float = 0.0       # m/s desired altitude rate
     RODCOUNT: int = 0          # ROD clicks (+1 up, -1 down) since last RODCOMP

@@ -7,7 +7,7 @@ navigated and the PIPAs zeroed, P64 having just ended):
 
   every 0.1 s at t0 + DAP_PHASE + 0.1 j : DAP pass   lm.dap_pass()         (CDUD += DELCDU, jets)
   t0                 READACCS task      piparead(e, lm.pipa_counts(), t0, lm.cdus()); lm.zero_pipas()
-  t0 + T_NAV         SERVICER job       average_g(e, pad); [lr_update(e, pad, lm.radar())]; copycycl(e, pad)
+  t0 + T_NAV         SERVICER job       average_g(e, pad); [ideal_r12(e, pad, lm)]; copycycl(e, pad)
                      LUNLAND/GUILDENSTERN: first pass -> startp66(e, pad); RODFLAG clear -> strtp66a(e, pad)
                      (the STOPRATE inside is also applied to the DAP: lm.dap_stoprate())
   t0 + T_P66         P66                lateness_ok(now, e.PIPTIME, pad) (else omit_pass -> no HZ, no ROD)
@@ -35,13 +35,14 @@ from dataclasses import dataclass, field
 from .erasable import Erasable
 from .initial import flight_state
 from .padload import load_pad
-from .servicer import piparead, average_g, lr_update, copycycl
+from . import lr
+from .servicer import piparead, average_g, copycycl
 from .p66 import (startp66, strtp66a, lateness_ok, omit_pass, p66hz_command, p66hz_limit, p66a_cduwhz,
                   rodcomp_clicks, rodcompa, rodcomp_equations, incr_cntthrot)
 from .throttle import throttle
 from .plant.lm import LM
 
-__all__ = ["run_p66", "RunResult", "cs", "DAP_PHASE", "T_NAV", "T_P66", "T_CDUW", "T_ROD", "T_EQ"]
+__all__ = ["run_p66", "ideal_r12", "RunResult", "cs", "DAP_PHASE", "T_NAV", "T_P66", "T_CDUW", "T_ROD", "T_EQ"]
 
 DAP_PHASE = 0.07   # s, READACCS nudges TIME5 so a PAXIS rupt follows ~70 ms later (SERVICER p.853)
 T_NAV = 0.20       # s, SERVICER navigation done (estimated)
@@ -64,6 +65,19 @@ class RunResult:
     erasable: Erasable | None = None
     lm: LM | None = None
     alarms: list = field(default_factory=list)
+
+
+def ideal_r12(e, pad, lm) -> None:
+    """R12 with ideal timing (guidance/lr.py, LM131R1's order): the altitude read just before this pass,
+    the velocity read of the next VSELECT axis at PIPTIME1 (RDGIMS then: LRVTIME = PIPTIME1, PIPTEM = the
+    PIPA reading, the CDUs of PIPTIME1), both stored as LRHJOB/LRVJOB do, then both parts of R12."""
+    lr.store_altitude(e, lm.radar("altitude"))
+    lr.rdgims(e, e.PIPTIME1, e.CDUTEMP, tuple(round(x) for x in e.DELV))
+    lr.store_velocity(e, lm.radar("velocity", lr.next_vselect(e.VSELECT)))
+    style = lr.R12Style("LRHTASK", False, "NOREASON" if "HLROFF" in pad else "none")
+    _, _, go_on = lr.r12_position_part(e, pad, style, lm.radar_discrete(), None)
+    if go_on:
+        lr.r12_velocity_part(e, pad, style, None)
 
 
 def run_p66(init: dict | None = None, revision: str = "LM131R1", pad=None, plant_params: dict | None = None,
@@ -125,7 +139,7 @@ def run_p66(init: dict | None = None, revision: str = "LM131R1", pad=None, plant
             elif a == "servicer":
                 average_g(e, pad)
                 if use_radar:
-                    lr_update(e, pad, lm.radar())
+                    ideal_r12(e, pad, lm)
                 copycycl(e, pad)
                 omitted = False
                 mpac = None

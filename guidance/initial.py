@@ -14,6 +14,7 @@ import math
 
 from .erasable import Erasable
 from .findcduw import initcduw
+from .lr import initial_state as lr_initial_state
 from .servicer import init_state
 
 __all__ = ["flight_state", "attitude_hold"]
@@ -44,6 +45,7 @@ def flight_state(pad, lm, unfc2=None, p64=None) -> Erasable:
         e.XOVINFLG = True                     # P63/P64: X-axis override inhibited, window pointing on
         if any(p64.unfc2):
             e.UNFC2 = tuple(float(x) for x in p64.unfc2)
+    lr_initial_state(e, pad, high_gate_passed=True)   # P64 and P66 both start after HIGATJOB's POSGOOD
     lm.zero_pipas()
     if p64 is None:                           # the capability is P66's; P64 is flown as the script says
         lm.crew["attitude_hold"] = attitude_hold(lm.crew["attitude_hold"], pad)

@@ -41,7 +41,8 @@ def strtp66a(e, pad) -> None:
     XOVINFLG and REDFLAG cleared.  VHZC, CNTTHROT and VDGVERT are kept (Luminary210 RE-IN66 also recomputes
     VHZC: flag REINIT_VHZC).
     """
-    e.VBIAS = (pad.PBIASX * 1.0, pad.PBIASY * 1.0, pad.PBIASZ * 1.0)
+    if not ("VBIAS_IN_NORMLIZE" in pad and pad.VBIAS_IN_NORMLIZE):   # Luminary 210: NORMLIZE formed it
+        e.VBIAS = (pad.PBIASX * 1.0, pad.PBIASY * 1.0, pad.PBIASZ * 1.0)
     e.RODFLAG = True
     e.OLDPIPA = (-e.TEM[0], -e.TEM[1], -e.TEM[2])
     e.DELVROD = (0, 0, 0)

@@ -1,7 +1,7 @@
 """SERVICER (READACCS task and the average-G job) as near the Moon in P66.
 
 Sources: LM131R1 SERVICER.agc (virtualagc fe36a2b7): PIPASR p.864-865, SERVICER/GETABVAL/MASSMON p.855,
-MUNRVG/MUNGRAV p.875-876, R12 POSUPDAT/VELUPDAT/LROFF? p.877-890, COPYCYC2/COPYCYCL/COPYCYC p.856, 862, 872.
+MUNRVG/MUNGRAV p.875-876 (R12, the radar part, is guidance/lr.py), COPYCYC2/COPYCYCL/COPYCYC p.856, 862, 872.
 All functions read and write the shared :class:`~guidance.erasable.Erasable`; no scheduling knowledge.
 """
 from __future__ import annotations
@@ -83,45 +83,6 @@ def average_g(e, pad) -> None:
     e.HCALC = r1 - norm(e.LAND)
 
 
-def lr_update(e, pad, lr_reading) -> dict:
-    """R12 landing-radar incorporation (SERVICER p.877-882 POSUPDAT / LROFF? / VELUPDAT), simplified.
-
-    ``lr_reading``: None or dict with optional ``alt_m`` (altitude measured along the local vertical, the
-    slant-range/beam geometry already resolved by the caller) and ``vel`` = (axis, value_mps): one beam
-    component per cycle in SM axes (VSELECT cycles Z, Y, X; surface-relative velocity).
-    Altitude: reasonableness |dH| < DELQFIX + H/8 (the listing's scaled form of the test), LROFF?: below
-    HLROFF LRINH is cleared and no further updates are made; weight LRWH (1 - H/LRHMAX) along UNIT/R/.
-    Velocity: test |dV| < VELBIAS + |V_meas|/8, weight LRWVFF (P66).  Modifies R1S/V1S before COPYCYCL.
-    Returns a dict of what was done (for logging/tests).
-    """
-    done = {"alt": False, "vel": False, "lroff": False}
-    if lr_reading is None:
-        return done
-    h = e.HCALC
-    if "alt_m" in lr_reading and e.LRINH:
-        dh = lr_reading["alt_m"] - h
-        if abs(dh) < pad.DELQFIX + abs(h) / 8.0:
-            # LROFF? (SERVICER p.890): if H < HLROFF clear the LR permit flag and skip the update.
-            if "HLROFF" in pad and h - pad.HLROFF < 0.0:     # no LROFF? before LM131R1 (PCR 942)
-                e.LRINH = False
-                done["lroff"] = True
-            elif h < pad.LRHMAX:
-                w = pad.LRWH * (1.0 - h / pad.LRHMAX)
-                e.R1S = add(e.R1S, scale(dh * w, e.UNIT_R))
-                e.GDT1_2 = mungrav(pad, e.R1S)
-                done["alt"] = True
-    if "vel" in lr_reading and e.LRINH:
-        axis, vm = lr_reading["vel"]
-        rel = sub(e.V1S, cross(e.WM, e.R1S))
-        dv = vm - rel[axis]
-        if abs(dv) < pad.VELBIAS + abs(vm) / 8.0:
-            v = list(e.V1S)
-            v[axis] += pad.LRWVFF * dv
-            e.V1S = tuple(v)
-            done["vel"] = True
-    return done
-
-
 def copycycl(e, pad=None) -> None:
     """NOR29NOW .. COPYCYC2 + COPYCYCL (SERVICER p.871-872, 856, 862): install the new state.
 
@@ -145,10 +106,13 @@ def copycycl(e, pad=None) -> None:
     e.PIPATMP = (0, 0, 0)
     if pad is not None:
         e.ONEJACC = one_over_accs(pad, e.MASS)
+    if "VBIAS_IN_NORMLIZE" in pad and pad.VBIAS_IN_NORMLIZE:
+        e.VBIAS = (pad.PBIASX * 1.0, pad.PBIASY * 1.0, pad.PBIASZ * 1.0)
 
 
 def init_state(e, pad, r, v, mass_kg, time_cs: int, land, wm) -> None:
-    """Initialise the navigated state as if SERVICER had just completed a pass at ``time_cs`` (NORMLIZE-like)."""
+    """Initialise the navigated state as if SERVICER had just completed a pass at ``time_cs`` (NORMLIZE-like;
+    where NORMLIZE forms VBIAS, pad flag VBIAS_IN_NORMLIZE (Luminary 178/210), VBIAS := PBIAS x 1 s too)."""
     e.R = e.RN = e.R1S = e.RN1 = tuple(r)
     e.V = e.VN = e.V1S = e.VN1 = tuple(v)
     e.PIPTIME = e.PIPTIME1 = int(time_cs)

@@ -206,7 +206,8 @@ def mondo(m, job, fp):
 
 def charin(m, job, fp, key: str):
     """CHARIN (PINBALL): one key.  KEY REL -> VBRELDSP; any other key sets DSPLOCK; the ENTER that
-    completes V16N68 runs the MONITOR set-up (DSPLOCK := +0, external monitor bit, MONREQ in 1 cs)."""
+    completes V16N68 runs the MONITOR set-up (DSPLOCK := +0, external monitor bit, MONREQ in 1 cs), the one
+    of V57 sets LRINH (permit LR updates), the one of V05N09 displays the alarm codes."""
     pin = fp.pinball
     yield m.w("jobs", "CHARIN")
     if key == "KEYREL":
@@ -229,6 +230,13 @@ def charin(m, job, fp, key: str):
             if pin.monitor_setup():
                 yield from m.waitlist(1, "MONREQ")   # under INHINT, then RELINT
                 yield ops.REL_OP
+        elif typed == "V57E":
+            # V57, "PERMIT LANDING RADAR UPDATES" (extended verb, in this CHARIN job): UPFLAG LRINH
+            yield m.w("jobs", "V57_PERMIT")
+            fp.e.LRINH = True
+        elif typed == "V05N09E":
+            # V05N09E: noun 09, the alarm codes, in octal (FAILREG); DSPLOCK stays set until KEY REL
+            yield m.w("jobs", "V05N09_DISPLAY")
 
 
 def dspmmjob(m, job, fp):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import revisions
 from executive.data_tables import machine_constants
+from guidance import lr
 from tasks import crew, dap, periodic, r10r11, readaccs, rodtask
 from tasks.flashing import FlashingDisplay
 from tasks.pinball import Pinball
@@ -42,7 +43,7 @@ class FlightProgram:
 
     def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False,
                  attitude: str = "approximation", dap_deadband_deg: float | None = None, cdu_offset=None,
-                 dap_phase: str = "P66", radar_interlock: bool = False):
+                 dap_phase: str = "P66", radar_interlock: bool = True):
         """``attitude``: "approximation" (the fixed-cost DAP stand-in flying the plant's approximate attitude)
         or "rigidbody" (the LM131R1 DAP, tasks/dap.py, flying an LM with ATT_MODEL = "rigidbody");
         ``dap_deadband_deg`` overrides the program's deadband; ``cdu_offset`` (guidance.plant.disturbance
@@ -60,6 +61,7 @@ class FlightProgram:
         self.lrbypass = lrbypass
         self.flundisp = flundisp
         self.radar_interlock = radar_interlock   # RADSTALL's BAILOUT 1210/31210 check (jobs/radar.py)
+        self.r12_style = lr.R12Style.of(self.feat)   # which R12 the revision runs (guidance/lr.py)
         self.flashing = FlashingDisplay()   # the job asleep on a flashing display, the crew's PROCEED
         self.pinball = Pinball()            # DSPLOCK, the monitor bits, the NVSUBUSY sleeper (V16N68)
         self.verb_buffer = ""               # the keys of the verb being keyed (CHARIN)

@@ -45,8 +45,11 @@ class VehicleIO:
             return self.dap.cdud()
         return self.catch_up().cdud()
 
-    def radar(self) -> dict:
-        return self.catch_up().radar()
+    def radar(self, kind: str = "altitude", axis: int = 0) -> dict:
+        return self.catch_up().radar(kind, axis)
+
+    def radar_discrete(self) -> int | None:
+        return self.catch_up().radar_discrete()
 
     def body_rate_q(self) -> float:
         """The body's pitch rate now (rad/s): what DEIMUBOB's lever-arm correction reads."""

@@ -22,7 +22,7 @@ from typing import Mapping
 
 __all__ = ["Revision", "Manifest", "names", "get", "chain", "load", "use", "current", "DEFAULT"]
 
-FEATURES = ("prio21", "prio23", "rodjob_prio", "vacrleas", "rodcomp_exclusive", "lr_task", "alarm_table",
+FEATURES = ("prio21", "prio23", "rodjob_prio", "vacrleas", "rodcomp_exclusive", "lr_task", "lr_readlr", "lr_lroff", "alarm_table",
             "p66_display", "guidance_restart_prio", "p64_display", "p64_exit")
 CAPABILITIES = ("has_p66hz", "crew_holds_attitude")
 _FIELDS = {"description", "listing", "padload", "shares", "p64", "features", "capabilities"}

@@ -188,7 +188,7 @@ class Run:
                                      attitude=attitude, dap_deadband_deg=opts.get("dap_deadband_deg"),
                                      dap_phase="P66" if p64m is None else "P64",
                                      cdu_offset=_cdu_offset(dist.get("cdu_offset")),
-                                     radar_interlock=opts.get("radar_interlock", False))
+                                     radar_interlock=opts.get("radar_interlock", True))
         if "torque" in dist:
             tq = dist["torque"]
             lm.set_disturbance(constant_nm=tuple(tq["constant_nm"]), amplitude_nm=tuple(tq["amplitude_nm"]),

@@ -24,8 +24,8 @@ Format (every table optional except [scenario]):
     lrbypass = false              # LRBYPASS: no radar reads, radar jobs or R12 processing
     flundisp = false              # FLUNDISP: P66 passes end without a display
     job_cost_scale = 1.0          # multiplies every [jobs] cost (sensitivity)
-    radar_interlock = false       # RADSTALL's two-readers check, BAILOUT 1210/31210 (jobs/radar.py);
-                                  # in every listing, off by default until the speed fixtures move
+    radar_interlock = true        # RADSTALL's two-readers check, BAILOUT 1210/31210 (jobs/radar.py);
+                                  # in every listing, so on by default; false: each read wakes its own job
     attitude = "rigidbody"        # the rigid-body LM flown by the LM131R1 DAP (tasks/dap.py), default;
                                   # "approximation": the former attitude tracker and fixed-cost DAP stand-in
     dap_deadband_deg = 1.0        # DB for the DAP (rigidbody only); default: the program's own (0.3 in P64/P66)
@@ -61,9 +61,9 @@ Format (every table optional except [scenario]):
     # action = "extra_jobs" value = 8  prio = 0o10   # a burst of extra NOVAC jobs (load study)
     # action = "lpd_click" value = { az = 1, el = -2 }  # LPD redesignation clicks (P64, COUNT'EM)
     # action = "proceed" also answers the flashing V06N64 in P64 (P64CEED)
-    # action = "keys" value = "V16N68E" | "KEYREL"   # DSKY keys (KEYRUPT1 -> CHARIN), one every
+    # action = "keys" value = "V16N68E" | "KEYREL" | "V57E" | "V05N09E" # DSKY keys (KEYRUPT1 -> CHARIN), one every
     #          interval_s = 0.5 (default; estimated: about two keys a second); V16N68E keys the noun-68
-    #          monitor (MONREQ every 1 s, MONDO; NVSUB busy), KEYREL releases the DSKY
+    #          monitor (MONREQ every 1 s, MONDO; NVSUB busy), KEYREL releases the DSKY, V57E permits LR updates (LRINH), V05N09E shows the alarm codes
 
     [p64]                         # start at high gate in P64 (jobs/p64.py); [initial] is then ignored
     config = "B"                  # Memo 194 configuration A | B | C
@@ -100,7 +100,7 @@ _DIST = {"cdu_offset", "torque"}
 _CDU_OFFSET = {"amplitude_deg", "periods_s", "update_ms"}
 _TORQUE = {"constant_nm", "amplitude_nm", "period_s", "phase_deg"}
 _ACTIONS = {"rod_click", "throttle", "attitude", "engine_arm", "proceed", "extra_jobs", "lpd_click", "keys"}
-_KEYED = ("V16N68E", "KEYREL")          # the keyed sequences the DSKY model knows (jobs/displays.py CHARIN)
+_KEYED = ("V16N68E", "KEYREL", "V57E", "V05N09E")   # the keyed sequences the DSKY model knows (jobs/displays.py CHARIN)
 KEY_INTERVAL_S = 0.5                    # estimated: a crew member keys about two keys a second
 _P64 = {"config", "fix", "quant_mode", "alt_m", "range_m", "hdot_mps", "vdown_mps", "vy_mps",
         "frame_rot_mrad", "mass_kg", "tgo_guess_s", "t_ref_s"}
@@ -546,7 +546,7 @@ FIELDS = {
         ("lrbypass", "false", "LRBYPASS: no radar reads, radar jobs or R12 processing"),
         ("flundisp", "false", "FLUNDISP: P66 passes end without a display"),
         ("job_cost_scale", "1.0", "multiplies every job cost of the cost table (sensitivity)"),
-        ("radar_interlock", "false", "RADSTALL's two-readers check, BAILOUT 1210/31210 (off by default)"),
+        ("radar_interlock", "true", "RADSTALL's two-readers check, BAILOUT 1210/31210 (on by default, as every listing)"),
         ("attitude", '"rigidbody"', 'the rigid-body LM under the LM131R1 DAP; "approximation": the old stand-in'),
         ("dap_deadband_deg", "1.0", "the DAP's deadband, deg (default: the program's own, 0.3 in P64/P66)"),
     ],
@@ -592,7 +592,7 @@ CREW_ACTIONS = [
     'action = "proceed"     PROCEED on the flashing V06N60 (in P64: V06N64, P64CEED)',
     'action = "extra_jobs"  value = 8  prio = 0o10   (a burst of extra NOVAC jobs: a load study)',
     'action = "lpd_click"   value = { az = 1, el = -2 }  (LPD redesignation clicks, P64)',
-    'action = "keys"        value = "V16N68E" | "KEYREL"  interval_s = 0.5  (DSKY keys, one KEYRUPT1 each)',
+    'action = "keys"        value = "V16N68E" | "KEYREL" | "V57E" | "V05N09E"  interval_s = 0.5  (DSKY keys, one KEYRUPT1 each)',
 ]
 
 

@@ -21,7 +21,7 @@ API (times in s, SI units; all deterministic for a given rng):
   dap_idle(flag)       T5ADR := DAPIDLER (no jets) when True.
   dap_pass(cmd=None)   one 0.1-s DAP pass (optionally loading cmd first): CDUD += DELCDU, then choose the
                        jet angular acceleration per body axis for the next 0.1 s.
-  radar()              landing radar: {"alt_m": ..., "vel": (axis, value)} (axis cycles Z, Y, X).
+  radar(kind, axis)    landing radar (guidance/plant/radar.py): an LRALT or LRVEL sample from the beam geometry
   touchdown            None or dict(t_s, vz_mps, vh_mps, tilt_deg) at footpad contact.
   contact              None or the same at probe contact (contact light).
   commanded_thrust_pct, thrust_N, mass_kg, crew (dict: auto_throttle, attitude_hold, engine_arm,
@@ -70,6 +70,7 @@ from importlib import resources
 from math import sin, cos, sqrt, exp, radians, degrees, acos
 
 from ..vec import add, sub, scale, dot, cross, norm, sm_to_nb, wrap_pi
+from .radar import LandingRadar
 from .rigidbody import RigidBody
 
 ATT_MODELS = {"rigidbody": "rigidbody", "approximation": "approximation", "rcs": "approximation",
@@ -151,7 +152,7 @@ class LM:
         self.pipa_base = [0, 0, 0]
         self.pipa_bias = tuple(p["PIPA_BIAS"])
         self.cdu_lsb = radians(p["CDU_LSB"])
-        self.vsel = 0
+        self.lr = LandingRadar(p, self.rng, init.get("lr_position", 2))
         self.touchdown = None
         self.contact = None
         self._nbc = None                     # (gim, sm_to_nb(gim)) of the last _thrust_dir, reused by _surface_rel
@@ -474,17 +475,24 @@ class LM:
         a = self.pipa_acc
         self.pipa_base = [int(a[0] // 1.0), int(a[1] // 1.0), int(a[2] // 1.0)]
 
-    def radar(self) -> dict:
-        """LR reading now: altitude of the nav base above the surface and one surface-relative velocity
-        component (SM axis cycling Z, Y, X as VSELECT does), with Gaussian noise from self.rng."""
-        p = self.p
-        h = norm(self.r) - self.rm
-        rng = self.rng
-        alt = h + rng.gauss(0.0, p["LR_ALT_SIGMA"] + p["LR_ALT_SIGMA_FRAC"] * abs(h))
-        axis = (2, 1, 0)[self.vsel]
-        self.vsel = (self.vsel + 1) % 3
+    def radar(self, kind: str = "altitude", axis: int = 0) -> dict:
+        """A landing-radar sample now (guidance/plant/radar.py): ``kind`` "altitude" (LRALT: slant range
+        along the altitude beam, {"range_m", "good"}) or "velocity" (LRVEL of antenna ``axis``, VSELECT
+        0 Z / 1 Y / 2 X: {"vel_mps", "good", "axis", "doppler"}), from the true state and attitude, noise
+        from self.rng."""
+        nb = sm_to_nb(self.gim)
+        if kind == "altitude":
+            return self.lr.altitude(self.t, self.r, nb, self.rm)
         vrel = sub(self.v, cross(self.wm, self.r))
-        return {"alt_m": alt, "vel": (axis, vrel[axis] + rng.gauss(0.0, p["LR_VEL_SIGMA"]))}
+        return self.lr.velocity(self.t, axis, self.r, vrel, nb, self.rm)
+
+    def radar_discrete(self) -> int | None:
+        """The LR antenna position discrete now (CHAN33 bits 6/7): 1, 2, or None while it moves."""
+        return self.lr.discrete(self.t)
+
+    def radar_reposition(self, target: int = 2) -> None:
+        """LRPOS2 (CHAN12): drive the antenna to position ``target``."""
+        self.lr.reposition(self.t, target)
 
     # ------------------------------------------------------------ integration
     def advance(self, t_s: float) -> None:
