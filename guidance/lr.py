@@ -54,10 +54,12 @@ def setpos(e, pad, position: int) -> None:
 
 
 def initial_state(e, pad, high_gate_passed: bool) -> None:
-    """The R12 cells of a run that starts during the descent: XORFLG as 30KCHK would have left it, after
+    """The R12 cells of a run that starts during the descent: XORFLG and READLR as 30KCHK and 35KCHK would
+    have left them, after
     high gate (a start in P64 or P66) PSTHIGAT and LPOS2FLG set and the beams of position 2 (HIGATJOB's
     POSGOOD), else position 1 (SETPOS1).  STILBADH/STILBADV 0: the radar has been tracking."""
     e.XORFLG = e.HCALC < pad.ALT_30KFT
+    e.READLR = e.HCALC < pad.ALTCRIT_READLR
     e.PSTHIGAT = e.LPOS2FLG = bool(high_gate_passed)
     setpos(e, pad, 2 if high_gate_passed else 1)
 

@@ -10,6 +10,7 @@ The machine never sees guidance; guidance never sees priorities.
 from __future__ import annotations
 
 import revisions
+from executive.clock import seconds_to_ticks
 from executive.data_tables import machine_constants
 from guidance import lr
 from tasks import crew, dap, periodic, r10r11, readaccs, rodtask
@@ -84,6 +85,22 @@ class FlightProgram:
             mod.register(m, self)
         m.on_restart = self._goprog3
         self.newmode(-1)               # the major mode the run starts in (MODREG of the initial state)
+
+    def start_radar(self) -> None:
+        """The radar reads of the guidance cycle in progress at t = 0 (a SERVICER pass has just ended, the
+        cycle's READACCS at t = 0 is not run): its LRVJOB from that pass's VALTCHK at once, its LRHJOB at
+        the 8th R10,R11 pass (1.95 s), or Luminary 210's R12READ task at 1.75 s; so the first pass at 2 s
+        has its readings, as every later one does.  Nothing with LRBYPASS set."""
+        if self.lrbypass:
+            return
+        m, e = self.m, self.e
+        if self.feat["lr_task"] == "R12READ":
+            m.schedule_task(175, "R12READ")
+            return
+        if lr.valtchk(e, self.pad):
+            m.spawn(0o32, "LRVJOB", findvac=False)
+        if not e.NOLRREAD and (e.READLR or not self.feat["lr_readlr"]):
+            m.at(seconds_to_ticks(1.95), lambda: m.spawn(0o32, "LRHJOB", findvac=False))
 
     def newmode(self, job_id: int) -> None:
         """NEWMODEX's record: MODREG (the program number on the DSKY) is now the erasable's value."""

@@ -7,7 +7,7 @@ LRHJOB (LM131R1 SERVICER p.886-887) starts an altitude read (LRALT, one sample, 
 p.887); each then waits in RADSTALL until the read's end (RADARUPT -> GOODEND wakes it) and stores the
 reading as guidance/lr.py store_altitude / store_velocity say (HMEAS, RNGEDBIT / VMEAS, VELDABIT, VSELECT,
 STILBADH/STILBADV).  The plant (guidance/plant/radar.py) gives the sample: the altitude at the read's end,
-the velocity at the middle of its five samples (estimated: the mean of five samples evenly spread).
+the velocity at RDGIMS's time, which the listing puts "AT ABOUT THE MIDPOINT" of the five samples (p.887).
 HIGATJOB (p.888) starts LRPOS2 and sleeps in RADSTALL, holding its core set and VAC, until the antenna
 reaches position 2 (at most 22 s, else alarm 523), then POSGOOD: PRIOCHNG PRIO23, SETPOS2 (interpretive),
 LPOS2FLG, NOLRREAD cleared; Luminary 210's (p.894) only clears NOLRREAD (its POSINDEX picks the beams).
@@ -16,7 +16,8 @@ R12READ (Luminary 178/210): READACCS waitlists it 1.75 s ahead, "0.25 SEC PRIOR 
 VELOCITY LANDING RADAR READINGS ARE CENTERED AROUND PIPTIME. 2 VELOCITY AND 1 ALTITUDE READINGS BEFORE
 PIPTIME, 3 V AFTER" (Luminary210 SERVICER p.861).  R12READ's own code was not found in the stored listing,
 so its structure here is estimated from that comment: a chain of six reads driven by RADARUPT (no job, no
-RADSTALL), V V H V V V of one velocity axis, each velocity read one sample of R12_VEL_SAMPLE_MS; HMEAS is
+RADSTALL), V V H V V V of one velocity axis, each velocity read one sample of R12_VEL_SAMPLE_MS taken at
+its middle (so the five are centred on PIPTIME within a few ms); HMEAS is
 stored at the altitude read's end (before PIPTIME); at the end VMEAS is the mean of the five velocity
 readings and R12RDBIT is set, which SERVICER's R12THRU? waits for.
 
@@ -41,7 +42,7 @@ __all__ = ["RadarDevice", "lrhjob", "lrvjob", "rdgims", "higatjob", "r12read", "
 
 ALT_READ_MS = 95       # SERVICER p.886 LRHJOB: "GOES TO SLEEP WHILE THE SAMPLING IS DONE -- ABOUT 95 MS"
 VEL_READ_MS = 500      # SERVICER p.885 LRVJOB: "5 VELOCITY SAMPLES ... ABOUT 500 MS"
-VEL_SAMPLE_AT_MS = 250  # estimated: the five samples' mean taken as the velocity at the read's middle
+VEL_SAMPLE_AT_MS = 170  # the five samples' mean, taken at RDGIMS's time: "AT ABOUT THE MIDPOINT" (p.887)
 R12_VEL_SAMPLE_MS = 78  # estimated: one LRVEL sample; 2 V + 1 H (95 ms) fill the 250 ms before PIPTIME
 R12_SEQUENCE = ("V", "V", "H", "V", "V", "V")   # Luminary210 SERVICER p.861 comment at WAITLIST R12READ
 HIGATE_LIMIT_S = 22    # SERVICER p.888 HIGATJOB: "IF THE LR ANTENNA ACHIEVES POSITION 2 WITHIN 22 SECONDS"
@@ -211,7 +212,7 @@ def _r12_next(m, fp, axis: int) -> None:
             yield m.w("interrupts", "RADARUPT")
             if dev.read != rid or dev.r12 is None:
                 return
-            reading = _sample(fp, "altitude" if kind == "H" else "velocity", axis)
+            reading = _sample(fp, "altitude", 0) if kind == "H" else dev.samples.pop(rid)
             dev.r12.append(reading)
             if kind == "H":                    # the altitude reading, just before PIPTIME, is stored at once
                 lr.store_altitude(fp.e, reading)
@@ -222,7 +223,15 @@ def _r12_next(m, fp, axis: int) -> None:
             _r12_done(fp, axis)
         m.vectors["RADAR"] = handler
         m.request("RADAR")
+    if kind == "V":                            # the sample at the read's middle (readings centred on PIPTIME)
+        m.at(m.env.now + ms * TICKS_PER_MS // 2, _r12_take, fp, rid, axis)
     m.at(m.env.now + ms * TICKS_PER_MS, end, m)
+
+
+def _r12_take(fp, rid: int, axis: int) -> None:
+    dev = fp.radar_device
+    if dev.read == rid and dev.r12 is not None:
+        dev.samples[rid] = _sample(fp, "velocity", axis)
 
 
 def _r12_done(fp, axis: int) -> None:

@@ -27,9 +27,9 @@ def cli(*argv, cwd=None):
 
 @pytest.fixture(scope="module")
 def good(tmp_path_factory):
-    """A trace recorded by `tloss run --trace` at TLOSS 35 % (omissions and 01466 alarms happen)."""
+    """A trace recorded by `tloss run --trace` at TLOSS 20 % (omissions and 01466 alarms happen)."""
     d = tmp_path_factory.mktemp("check")
-    r = cli("run", "--tloss", "35", "--trace", "good.jsonl", cwd=d)
+    r = cli("run", "--tloss", "20", "--trace", "good.jsonl", cwd=d)
     assert r.returncode == 0, r.stderr
     header, records = load_trace_with_header(d / "good.jsonl")
     return d, header, records
@@ -42,7 +42,7 @@ def _write(d, name, header, records):
 
 def test_header_carries_what_check_needs(good):
     _, header, records = good
-    assert header["program"] == "LM131R1" and header["tloss_model"] == {"percent": 35.0}
+    assert header["program"] == "LM131R1" and header["tloss_model"] == {"percent": 20.0}
     section = header["checker"]
     assert section["promises"] == {"lateness_test": True, "p66hz": True, "prio21": True, "prio23": True,
                                    "rodcomp_exclusive": True, "vacrleas": False}
@@ -50,10 +50,10 @@ def test_header_carries_what_check_needs(good):
     assert section["machine"] == {"ticks_per_cs": 10_240, "readaccs_period_ticks": 200 * 10_240,
                                   "pools": {"core_sets": 8, "vac_areas": 5, "waitlist_tasks": 9},
                                   "prio_shift": 9, "novac_low9": 0o120}
-    assert section["tloss"] == {"model": "constant", "fraction": "7/20"}     # 35 % exactly
+    assert section["tloss"] == {"model": "constant", "fraction": "1/5"}      # 20 % exactly
     opts = options_from_header(header)
     assert opts["rodcomp_exclusive"] is True and opts["too_few"] == 3
-    assert opts["tloss"].P(1_000) == 650 and opts["pools"] == (8, 5, 9)
+    assert opts["tloss"].P(1_000) == 800 and opts["pools"] == (8, 5, 9)
     assert opts["readaccs_period"] == 2_048_000 and opts["ticks_per_cs"] == 10_240
     assert any(r[1] == "alarm" and r[2] == "01466" for r in records)
 

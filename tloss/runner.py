@@ -207,6 +207,7 @@ class Run:
         m.tbase[5] = 0
         m.set_phase(5, phase_5_4())
         m.schedule_task(READACCS_PERIOD_CS, "READACCS")
+        fp.start_radar()
         # the CPU ledger closes a window at every nominal READACCS time, so each window is one 2-s
         # guidance cycle (the last one ends with the run)
         m.account_every(cs_to_ticks(READACCS_PERIOD_CS), cs_to_ticks(READACCS_PERIOD_CS))

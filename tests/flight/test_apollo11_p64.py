@@ -60,7 +60,9 @@ def test_flashing_v06n64_is_a_findvac_display_job_that_holds_its_vac(flight):
     ends = {t for t, k, n, d in rec if k == "job_end" and n == "SERVICER"}
     for t, (jid, cs, vac, prio, word) in mk:
         assert vac and prio == 0o20 and word == (0o20 << 9) | VAC_LOW9[vac - 1]
-        assert t in ends                                      # REFLASHR returns, ENDLLJOB at once
+        # REFLASHR returns, ENDLLJOB at once: the SERVICER's ENDOFJOB follows with none of its own work
+        # between, though an interrupt (the DAP's T5RUPT jask, at most ~28 ms) may come first
+        assert any(0 <= end - t <= 30 * TPS // 1000 for end in ends)
     assert all(t < 62 * TPS for t, _ in mk)
     ids = [d[0] for _, d in mk]
     sleeps = [d[0] for t, k, n, d in rec if k == "sleep" and d[0] in set(ids)]

@@ -79,23 +79,32 @@ def test_ramp_thresholds_and_order():
     assert all(ok for p, ok in tests if p < FIRST_OMISSION)
 
 
-# touchdown outcome per regime on a descending scenario (apollo13-p66, 40 m at -1.3 m/s):
-# (TLOSS, omissions, 01466 raised, restarts, touchdown time s); every one of these lands softly.
-# Measured with the default LM131R1 DAP (issue 11); the stand-in gave (0 0 - 0) (10 0 - 0) (20 4 - 0)
-# (25 7 01466 0) (30 3 01466 1) (35 3 01466 1) (40 7 01466 0), every touchdown at 27.6 +- 1 s.
-TOUCHDOWN = [(0, 0, False, 0, 27.7), (10, 1, False, 0, 27.9), (20, 6, True, 0, 28.1), (25, 3, True, 0, 27.7),
-             (30, 3, True, 1, 26.8), (35, 7, True, 0, 27.9), (40, 13, True, 0, 31.5)]
+# touchdown outcome per regime on a descending scenario (apollo13-p66, 40 m at -1.3 m/s, landing radar on):
+# (TLOSS, omissions, 01466 raised, restarts, touchdown time s or None, soft).
+# Re-measured with the landing radar's whole workload (issue 13: R12 in SERVICER with both incorporations,
+# LRVJOB every pass, the radar-read interlock on): every run to 35 % lands softly; from 25 % a late
+# SERVICER's LRVJOB is still asleep in RADSTALL when LRHTASK's LRHJOB reads: BAILOUT 31210, a restart; at
+# 40 % two 31210s and the omissions bring a hard landing (vz -2.1, vh 2.6 m/s).  With the interlock off the
+# same load gives (25 3 01466 0 27.2) (30 4 01466 1 27.0) (35 7 01466 0 27.9) (40 14 01466 0 31.5), all
+# soft, as before issue 13 (default LM131R1 DAP): (0 0 - 0 27.7) (10 1 - 0 27.9) (20 6 01466 0 28.1)
+# (25 3 01466 0 27.7) (30 3 01466 1 26.8) (35 7 01466 0 27.9) (40 13 01466 0 31.5).
+TOUCHDOWN = [(0, 0, False, 0, 27.9, True), (10, 1, False, 0, 28.0, True), (20, 6, True, 0, 27.8, True),
+             (25, 4, True, 2, 27.6, True), (30, 2, False, 2, 28.5, True), (35, 7, True, 1, 27.9, True),
+             (40, 5, True, 2, 25.4, False)]
 
 
-@pytest.mark.parametrize("p,omissions,alarm,restarts,t_td", TOUCHDOWN)
-def test_touchdown_in_each_regime(p, omissions, alarm, restarts, t_td):
+@pytest.mark.parametrize("p,omissions,alarm,restarts,t_td,soft", TOUCHDOWN)
+def test_touchdown_in_each_regime(p, omissions, alarm, restarts, t_td, soft):
     s = summary("apollo13-p66", tloss=float(p))
     assert s["p66"]["omissions"] == omissions
     assert ("01466" in codes(s)) == alarm
     assert s["restarts"] == restarts
     td = s["touchdown"]
-    assert td is not None and abs(td["vz_mps"]) < 2.0 and td["vh_mps"] < 1.1
-    assert td["t_s"] == pytest.approx(t_td, abs=0.1)
+    if t_td is None:
+        assert td is None
+    else:
+        assert td is not None and td["t_s"] == pytest.approx(t_td, abs=0.1)
+        assert (abs(td["vz_mps"]) < 2.0 and td["vh_mps"] < 1.1) == soft
     assert s["rodcomp_max_concurrency"] <= 1
 
 

@@ -112,11 +112,13 @@ def test_lm131r1_sleeps_in_reflash_holding_its_vac():
 
 
 def test_restart_burst_fits_one_more_job_on_099_and_alarms_1202():
-    # The count is hand-derived for the burst at 10.24 s finding only LRHJOB (and on LM131R1 the sleeping
-    # display job) in the core sets.  With the LM131R1 DAP's passes and 1/ACCS the 099 ROD job of 10.06 s
-    # is still running at 10.24 s and holds one more core set (6, 6): a timing coincidence, not the
-    # scheduling difference under test, so the burst is run on the fixed-cost DAP stand-in.
-    fixed = [["options.attitude", "approximation"]]
+    # The count is hand-derived for the burst at 10 s finding in the core sets nothing but itself on 099
+    # (static R-form displays: no job sleeps between passes) and, on LM131R1, the ROD job asleep in its
+    # flashing V06N60 (REFLASH).  The landing radar's jobs (LRHJOB from 9.95 s) and the later end of a
+    # SERVICER pass with the whole R12 workload (099's display job still running at 10 s), and the LM131R1
+    # DAP's passes, are timing coincidences, not the scheduling difference under test, so the burst is run
+    # with LRBYPASS on the fixed-cost DAP stand-in.
+    fixed = [["options.attitude", "approximation"], ["options.lrbypass", True]]
     s99, r99 = traced("restart-burst", program="LUMINARY099", duration_s=12.0, sets=fixed)
     s131, r131 = traced("restart-burst", program="LM131R1", duration_s=12.0, sets=fixed)
     assert [a["code"] for a in s99["alarms"]] == ["01202"] and s99["restarts"] == 1
@@ -126,4 +128,4 @@ def test_restart_burst_fits_one_more_job_on_099_and_alarms_1202():
         t_alarm = next(t for t, k, n, d in rec if k == "alarm")
         return sum(1 for t, k, n, d in rec if k == "job_new" and n == "EXTRAJOB" and t <= t_alarm)
 
-    assert (extra_before_alarm(r99), extra_before_alarm(r131)) == (7, 6)
+    assert (extra_before_alarm(r99), extra_before_alarm(r131)) == (8, 7)
