@@ -99,6 +99,10 @@ _K = [
          "P64 FINDCDUW: DAP CDUXD after the load, commanded OGA (CPHI, deg), guidance-frame azimuth atan2(ZG_y, ZG_z) (mrad) and its increment since the previous pass (None on the first)"),
     Kind("p64_handover", ("job_id", "p64_passes"), True,
          "the first pass after the phase switch goes to STARTP66 (automatic entry to P66)"),
+    Kind("r12", ("job_id", "path", "deltah_m", "lrinh"), False,
+         "SERVICER's R12 (jobs/servicer.py, guidance/lr.py) ended at CONTSERV: path = its costed pieces "
+         "(costs.toml LR_*, R12THRU_LOOP once however often it spun) joined by ','; DELTAH (m, the last "
+         "POSUPDAT's) and the LR update permit LRINH after it"),
     Kind("throttle", ("job_id", "fc_pct", "pulses"), True,
          "THROTTLE: commanded thrust in % of maximum, THRUST counter pulses sent"),
     Kind("attitude", ("job_id",), False, "FINDCDUW issued an attitude command to the DAP"),

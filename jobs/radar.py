@@ -38,7 +38,7 @@ from guidance import lr
 
 __all__ = ["RadarDevice", "lrhjob", "lrvjob", "rdgims", "higatjob", "r12read", "register", "ALT_READ_MS",
            "VEL_READ_MS", "VEL_SAMPLE_AT_MS", "R12_VEL_SAMPLE_MS", "R12_SEQUENCE", "HIGATE_LIMIT_S",
-           "ALARM_523"]
+           "ALARM_523", "LRPOS2_CHECK_S"]
 
 ALT_READ_MS = 95       # SERVICER p.886 LRHJOB: "GOES TO SLEEP WHILE THE SAMPLING IS DONE -- ABOUT 95 MS"
 VEL_READ_MS = 500      # SERVICER p.885 LRVJOB: "5 VELOCITY SAMPLES ... ABOUT 500 MS"
@@ -47,6 +47,7 @@ R12_VEL_SAMPLE_MS = 78  # estimated: one LRVEL sample; 2 V + 1 H (95 ms) fill th
 R12_SEQUENCE = ("V", "V", "H", "V", "V", "V")   # Luminary210 SERVICER p.861 comment at WAITLIST R12READ
 HIGATE_LIMIT_S = 22    # SERVICER p.888 HIGATJOB: "IF THE LR ANTENNA ACHIEVES POSITION 2 WITHIN 22 SECONDS"
 ALARM_523 = 0o523      # SERVICER p.888-889 POSALARM: OCT523, PRIOLARM
+LRPOS2_CHECK_S = 0.01  # estimated: LRPOS2's own test of the position discrete (its code not read)
 
 
 class RadarDevice:
@@ -167,11 +168,12 @@ def higatjob(m, job, fp):
     yield m.w("jobs", "HIGATJOB")
     lm = fp.vehicle.catch_up()
     lm.radar_reposition(2)
-    arrive = lm.lr.moving_until
+    arrive = lm.lr.moving_until if lm.lr.moving_until is not None else lm.t   # already there: at once
     key = ("HIGAT", job.id)
-    good = arrive is not None and arrive - lm.t <= HIGATE_LIMIT_S
+    good = arrive - lm.t <= HIGATE_LIMIT_S
     wait = (arrive - lm.t) if good else HIGATE_LIMIT_S
-    m.at(m.env.now + seconds_to_ticks(max(wait, 0.0)), _radar_wake, m, key)
+    # estimated: LRPOS2's GOODEND comes LRPOS2_CHECK_S after the discrete (at least that after the command)
+    m.at(m.env.now + seconds_to_ticks(max(wait, LRPOS2_CHECK_S)), _radar_wake, m, key)
     yield ops.sleep(key)
     e = fp.e
     if not good:

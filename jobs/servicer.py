@@ -74,22 +74,29 @@ def munretrn_r12(m, job, fp):
     e, pad, style = fp.e, fp.pad, fp.r12_style
     ttf = _guidance_ttf(fp)
     pieces, requests, go_on = lr.r12_position_part(e, pad, style, fp.vehicle.radar_discrete(), ttf)
+    path = list(pieces)
     for name in pieces:
         yield m.w("jobs", name, interp=name in _INTERPRETIVE)
     yield from _requests(m, requests)
     if not go_on:
         yield m.w("jobs", "LR_CONTSERV")
-        return
-    if style.task == "R12READ":
-        # R12THRU? (Luminary210 SERVICER p.889): CS FLGWRD11, MASK R12RDBIT, CCS A, CCS NEWJOB, TC CHANG1,
-        # TCF R12THRU? until the R12READ readings are through
-        while not e.R12RDBIT:
-            yield m.w("jobs", "R12THRU_LOOP")
-            yield ops.CHK_OP
-    pieces, requests = lr.r12_velocity_part(e, pad, style, ttf)
-    for name in pieces:
-        yield m.w("jobs", name, interp=name in _INTERPRETIVE)
-    yield from _requests(m, requests)
+        path.append("LR_CONTSERV")
+    else:
+        if style.task == "R12READ":
+            # R12THRU? (Luminary210 SERVICER p.889): CS FLGWRD11, MASK R12RDBIT, CCS A, CCS NEWJOB,
+            # TC CHANG1, TCF R12THRU? until the R12READ readings are through
+            if not e.R12RDBIT:
+                path.append("R12THRU_LOOP")
+            while not e.R12RDBIT:
+                yield m.w("jobs", "R12THRU_LOOP")
+                yield ops.CHK_OP
+        pieces, requests = lr.r12_velocity_part(e, pad, style, ttf)
+        path += pieces
+        for name in pieces:
+            yield m.w("jobs", name, interp=name in _INTERPRETIVE)
+        yield from _requests(m, requests)
+    if m.trace.detail:
+        m.trace.emit(m.env.now, "r12", "R12", job.id, ",".join(path), e.DELTAH, e.LRINH)
 
 
 def register(m, fp) -> None:
