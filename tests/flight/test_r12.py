@@ -131,3 +131,15 @@ def test_the_interlock_is_on_by_default():
     assert "31210" in [a["code"] for a in s["alarms"]]
     off = runner.run(runner.build_config("apollo13-p66", tloss=25.0, radar_interlock=False))
     assert "31210" not in [a["code"] for a in off["alarms"]]
+
+
+def test_v05n09e_and_v57e_cost_their_keys_and_the_enter():
+    """V05N09E: seven KEYRUPT1 -> seven CHARIN jobs; the ledger's CHARIN time is 7 x CHARIN 235 +
+    V05N09_DISPLAY 1,300 = 2,945 MCT (35,340 ticks).  V57E: 4 x 235 + V57_PERMIT 60 = 1,000 MCT."""
+    for keys, n, mct in (("V05N09E", 7, 7 * 235 + 1300), ("V57E", 4, 4 * 235 + 60)):
+        sets = (("crew", [{"t_s": 0.0, "action": "attitude", "value": "hold"},
+                          {"t_s": 5.0, "action": "keys", "value": keys}]),)
+        s, rec = _run(duration_s=10.0, sets=sets, detail=False)
+        assert len([1 for t, k, nm, d in rec if k == "job_new" and nm == "CHARIN"]) == n
+        ticks = next(a["ticks"] for a in s["cpu"]["by_activity"] if a["name"] == "CHARIN")
+        assert ticks == mct * 12, keys
