@@ -30,6 +30,17 @@ History of regenerations (each with the reason, and what was shown to stay the s
   restart_bursts' one entry (31202 at 10.015973 s) gained ``program`` "P66" and ``holders`` (its eight
   core sets and one VAC), a13_sources' two 01466 entries ``program`` "P66" (no holders: not a pool
   alarm); hold_rod_const10 and ramp_profile (no alarm) are byte-identical.
+- issue 13 (the landing radar's whole workload, and the radar-read interlock on by default): R12 in
+  SERVICER by its pieces (guidance/lr.py, costs.toml LR_*), LRHJOB/LRVJOB storing the readings of the
+  plant's beam-geometry radar, the reads of the cycle in progress at t = 0, the ``r12`` detail record.
+  Shown first, on main before it (4bb4839): with options.radar_interlock = true every case gives
+  summaries, record counts, ``trace_sha256`` and ``schedule_sha256`` byte-identical to the fixtures (the
+  interlock alone moves nothing in these cases).  With the new workload ramp_profile (tloss-ramp, LRBYPASS)
+  is byte-identical (both summaries, record counts, both digests); in every case radar_interlock = false
+  gives exactly what true gives; the three radar-on cases change only through the workload:
+  a13_sources' two 01466 move from 25.604 / 29.614 s to 25.619 / 29.631 s (14 passes, 3 omissions, busy
+  81.0 -> 81.4 %), hold_rod_const10 has 5 omissions instead of 4 (48 passes, busy 85.5 -> 85.2 %),
+  restart_bursts keeps its 31202 at 10.015973 s, 1 restart, 14 passes, 2 omissions (busy 81.6 -> 81.6 %).
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
