@@ -10,7 +10,9 @@ The machine never sees guidance; guidance never sees priorities.
 from __future__ import annotations
 
 import revisions
+from executive.clock import seconds_to_ticks
 from executive.data_tables import machine_constants
+from guidance import lr
 from tasks import crew, dap, periodic, r10r11, readaccs, rodtask
 from tasks.flashing import FlashingDisplay
 from tasks.pinball import Pinball
@@ -42,7 +44,7 @@ class FlightProgram:
 
     def __init__(self, m, name: str, pad, e, lm, lrbypass: bool = False, flundisp: bool = False,
                  attitude: str = "approximation", dap_deadband_deg: float | None = None, cdu_offset=None,
-                 dap_phase: str = "P66", radar_interlock: bool = False):
+                 dap_phase: str = "P66", radar_interlock: bool = True):
         """``attitude``: "approximation" (the fixed-cost DAP stand-in flying the plant's approximate attitude)
         or "rigidbody" (the LM131R1 DAP, tasks/dap.py, flying an LM with ATT_MODEL = "rigidbody");
         ``dap_deadband_deg`` overrides the program's deadband; ``cdu_offset`` (guidance.plant.disturbance
@@ -60,6 +62,7 @@ class FlightProgram:
         self.lrbypass = lrbypass
         self.flundisp = flundisp
         self.radar_interlock = radar_interlock   # RADSTALL's BAILOUT 1210/31210 check (jobs/radar.py)
+        self.r12_style = lr.R12Style.of(self.feat)   # which R12 the revision runs (guidance/lr.py)
         self.flashing = FlashingDisplay()   # the job asleep on a flashing display, the crew's PROCEED
         self.pinball = Pinball()            # DSPLOCK, the monitor bits, the NVSUBUSY sleeper (V16N68)
         self.verb_buffer = ""               # the keys of the verb being keyed (CHARIN)
@@ -83,6 +86,22 @@ class FlightProgram:
             mod.register(m, self)
         m.on_restart = self._goprog3
         self.newmode(-1)               # the major mode the run starts in (MODREG of the initial state)
+
+    def start_radar(self) -> None:
+        """The radar reads of the guidance cycle in progress at t = 0 (a SERVICER pass has just ended, the
+        cycle's READACCS at t = 0 is not run): its LRVJOB from that pass's VALTCHK at once, its LRHJOB at
+        the 8th R10,R11 pass (1.95 s), or Luminary 210's R12READ task at 1.75 s; so the first pass at 2 s
+        has its readings, as every later one does.  Nothing with LRBYPASS set."""
+        if self.lrbypass:
+            return
+        m, e = self.m, self.e
+        if self.feat["lr_task"] == "R12READ":
+            m.schedule_task(175, "R12READ")
+            return
+        if lr.valtchk(e, self.pad):
+            m.spawn(0o32, "LRVJOB", findvac=False)
+        if not e.NOLRREAD and (e.READLR or not self.feat["lr_readlr"]):
+            m.at(seconds_to_ticks(1.95), lambda: m.spawn(0o32, "LRHJOB", findvac=False))
 
     def newmode(self, job_id: int) -> None:
         """NEWMODEX's record: MODREG (the program number on the DSKY) is now the erasable's value."""

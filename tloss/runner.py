@@ -192,7 +192,7 @@ class Run:
                                      attitude=attitude, dap_deadband_deg=opts.get("dap_deadband_deg"),
                                      dap_phase="P66" if p64m is None else ("P64" if p63s is None else "P63"),
                                      cdu_offset=_cdu_offset(dist.get("cdu_offset")),
-                                     radar_interlock=opts.get("radar_interlock", False))
+                                     radar_interlock=opts.get("radar_interlock", True))
         if "torque" in dist:
             tq = dist["torque"]
             lm.set_disturbance(constant_nm=tuple(tq["constant_nm"]), amplitude_nm=tuple(tq["amplitude_nm"]),
@@ -216,6 +216,7 @@ class Run:
             m.schedule_task(p63s.zoomtime_cs, "P63ZOOM")
             m.tbase[3] = 0
             m.set_phase(3, phase_3_zoom(p63s.zoomtime_cs))
+        fp.start_radar()
         # the CPU ledger closes a window at every nominal READACCS time, so each window is one 2-s
         # guidance cycle (the last one ends with the run)
         m.account_every(cs_to_ticks(READACCS_PERIOD_CS), cs_to_ticks(READACCS_PERIOD_CS))
