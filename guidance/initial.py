@@ -45,7 +45,9 @@ def flight_state(pad, lm, unfc2=None, p64=None) -> Erasable:
         e.XOVINFLG = True                     # P63/P64: X-axis override inhibited, window pointing on
         if any(p64.unfc2):
             e.UNFC2 = tuple(float(x) for x in p64.unfc2)
-    lr_initial_state(e, pad, high_gate_passed=True)   # P64 and P66 both start after HIGATJOB's POSGOOD
+    # a start in P64 or P66 is after HIGATJOB's POSGOOD; a start in P63 (at PDI: WCHPHASE 0) is before
+    # high gate, with the antenna in position 1
+    lr_initial_state(e, pad, high_gate_passed=p64 is None or p64.wchphase != 0)
     lm.zero_pipas()
     if p64 is None:                           # the capability is P66's; P64 is flown as the script says
         lm.crew["attitude_hold"] = attitude_hold(lm.crew["attitude_hold"], pad)

@@ -124,4 +124,5 @@ def init_state(e, pad, r, v, mass_kg, time_cs: int, land, wm) -> None:
     e.UNIT_R = scale(1.0 / rn, e.R)
     e.HCALC = e.HCALC1 = rn - norm(e.LAND)
     e.HDOTDISP = dot(e.UNIT_R, e.V)
+    e.ABVEL = norm(e.V)                       # MUNRVG's |V1S| of that pass (VALTCHK reads it first)
     e.ONEJACC = one_over_accs(pad, e.MASS)

@@ -78,7 +78,8 @@ def pdi_start(p63cfg: dict, rng, program: str, params: dict | None = None):
     gim = nb2cdusp(*dcmcl(tuple(x1), tuple(z1), 0.0, 0.0))
     init = {"r_sm_m": [float(x) for x in start.r], "v_sm_mps": [float(x) for x in start.v],
             "mass_kg": start.mass_kg, "cdu_deg": [math.degrees(g) for g in gim],
-            "thrust_N": data["IGNITION_THRUST_FRACTION"] * p["F_NOM"]}
+            "thrust_N": data["IGNITION_THRUST_FRACTION"] * p["F_NOM"],
+            "lr_position": 1}                      # the landing-radar antenna in position 1 until HIGATJOB
     lm = LM(init, plant, rng if rng is not None else random.Random(0))
     st = start.st
     return lm, P64Machine(st=st), P63State(zoomtime_cs=int(round(data["ZOOMTIME"] * 100)), data=data)
