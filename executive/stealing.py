@@ -129,6 +129,14 @@ class Profile:
         self._tailc = (pts[-1][0], a.numerator * ft.denominator, (ft.denominator - ft.numerator) * a.denominator,
                        a.denominator * ft.denominator)
         self._starts = [s[0] for s in segs]
+        # for finish(): each segment's P at its end (floor of A(t_b), from the integer form: for an
+        # integer x, A(t_b) >= x exactly when floor(A(t_b)) >= x), the guess's floats, and the tail's
+        # A as an exact ceiling and a numerator/denominator pair
+        self._pend = [(c0 + c1 * (tb - ta) - c2 * (tb - ta) ** 2) // M
+                      for (ta, tb, _, _, _), (c0, c1, c2, M) in zip(segs, coef)]
+        self._guess = [(float((fb - fa) / (2 * (tb - ta))), float(1 - fa), float(a)) for ta, tb, fa, fb, a in segs]
+        self._tail_ceil = -((-a.numerator) // a.denominator)
+        self._tail_div = (a.numerator, a.denominator, ft.numerator, ft.denominator)
         self.points = pts
 
     def P(self, t: int) -> int:
@@ -145,31 +153,26 @@ class Profile:
 
     def finish(self, t0: int, w: int) -> int:
         x = self.P(t0) + w
-        # find the segment in which A reaches x
-        tt, ft, at = self._tail
-        if at <= x:
-            # in the constant tail: t >= tt + (x - at) / (1 - ft)
-            t = tt + math.ceil((x - at) / (1 - ft))
+        # in the constant tail (A(tt) <= x, i.e. ceil(A(tt)) <= x for an integer x):
+        # t = tt + ceil((x - A(tt)) / (1 - ft)), in integers
+        if self._tail_ceil <= x:
+            an, ad, fn, fd = self._tail_div
+            num = (x * ad - an) * fd
+            den = ad * (fd - fn)
+            t = self._tail[0] - ((-num) // den)
             return max(t, t0)
-        lo = t0
-        segs = self._segs
-        first = bisect.bisect_right(self._starts, t0) - 1     # segments ending at or before t0 cannot hold x
-        for i in range(first if first > 0 else 0, len(segs)):
-            ta, tb, fa, fb, a = segs[i]
-            if tb <= t0:
-                continue
-            a_end = a + (tb - ta) * (1 - (fa + fb) / 2)
-            if a_end < x:
-                continue
-            # solve a + (1 - fa) d - k d^2 = x for d in [0, L], k = (fb - fa) / (2 L), in the
-            # cancellation-free form d = 2 (x - a) / (c1 + sqrt(c1^2 - 4 k (x - a)))
-            L = tb - ta
-            k = float((fb - fa) / (2 * L))
-            c1 = float(1 - fa)
-            xa = float(x - a)
-            d = 2.0 * xa / (c1 + math.sqrt(max(c1 * c1 - 4.0 * k * xa, 0.0)))
-            return self._first_at_least(x, max(lo, ta + int(d)), lo)
-        raise AssertionError("unreachable")
+        # the first segment from the one holding t0 whose end reaches x (segments ending at or before
+        # t0 cannot hold it; P at the segments' ends does not decrease)
+        first = bisect.bisect_right(self._starts, t0) - 1
+        i = bisect.bisect_left(self._pend, x, first if first > 0 else 0)
+        ta = self._starts[i]
+        # solve a + (1 - fa) d - k d^2 = x for d in [0, L], k = (fb - fa) / (2 L), in the
+        # cancellation-free form d = 2 (x - a) / (c1 + sqrt(c1^2 - 4 k (x - a))): a close guess, which
+        # _first_at_least makes exact
+        k, c1, a = self._guess[i]
+        xa = x - a
+        d = 2.0 * xa / (c1 + math.sqrt(max(c1 * c1 - 4.0 * k * xa, 0.0)))
+        return self._first_at_least(x, max(t0, ta + int(d)), t0)
 
     def _first_at_least(self, x: int, guess: int, lo: int) -> int:
         """The smallest tick t >= lo with P(t) >= x, searched exactly around a close guess."""

@@ -9,7 +9,7 @@ from hypothesis import given, settings, strategies as st
 from examples_budget import examples
 
 from executive import ops
-from executive.stealing import Bursts, Constant, Profile
+from executive.stealing import Bursts, Constant, Profile, counter_train
 
 from conftest import make, ticks
 
@@ -119,6 +119,21 @@ def test_profile_P_and_finish_match_tick_counting(points, scale, t0, w):
     model = Profile(points)
     P = profile_P(points)
     for t in (t0, t0 + w, t0 + 2 * w + 7):
+        assert model.P(t) == P(t)
+    assert model.finish(t0, w) == brute_finish(P, t0, w)
+
+
+@settings(max_examples=examples(60), deadline=None)
+@given(base=st.integers(0, 40), counts=st.lists(st.integers(0, 3), min_size=1, max_size=24),
+       t0=st.integers(0, 1500), w=st.integers(1, 600))
+def test_counter_train_finish_matches_tick_counting(base, counts, t0, w):
+    """A counter train (a step every cell: the CDU offset's counts, many segments) against tick counting,
+    across cells and into the base-only tail: finish's segment search by the segments' end P and its
+    integer tail (issue 14) give the brute-force answer."""
+    model = counter_train(Constant(Fraction(base, 100)), 60, counts)
+    points = getattr(model, "points", [(0, Fraction(base, 100))])
+    P = profile_P(points)
+    for t in (t0, t0 + w):
         assert model.P(t) == P(t)
     assert model.finish(t0, w) == brute_finish(P, t0, w)
 
