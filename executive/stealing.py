@@ -106,35 +106,45 @@ class Profile:
             pts.insert(0, (0, pts[0][1]))
         elif pts[0][0] < 0:
             raise ValueError("profile times must be >= 0")
-        # segments (t_a, t_b, f_a, f_b, A(t_a)) with A the integral of (1 - f); for speed each also
-        # carries integers (c0, c1, c2, M) with floor(A(t_a + d)) = (c0 + c1 d - c2 d^2) // M exactly
+        # segments (t_a, t_b, f_a, f_b) and A the integral of (1 - f), all in integers: every fraction is
+        # p / D over one common denominator D, so A(t_a) = A2 / (2 D) with A2 an integer; each segment
+        # carries (c0, c1, c2, M) with floor(A(t_a + d)) = (c0 + c1 d - c2 d^2) // M exactly
+        # (A(t_a + d) = A(t_a) + d - f_a d - (f_b - f_a) d^2 / (2 L), times M = 4 L D^2)
+        D = 1
+        for _, f in pts:
+            D = math.lcm(D, f.denominator)
+        num = [f.numerator * (D // f.denominator) for _, f in pts]
         segs = []
         coef = []
-        a = Fraction(0)
-        for (ta, fa), (tb, fb) in zip(pts, pts[1:]):
+        a_start = []                               # A2 at each segment's start
+        a2 = 0
+        for k in range(len(pts) - 1):
+            ta, fa = pts[k]
+            tb, fb = pts[k + 1]
             if tb == ta:
                 continue
-            segs.append((ta, tb, fa, fb, a))
+            pa, pb = num[k], num[k + 1]
+            segs.append((ta, tb, fa, fb))
+            a_start.append(a2)
             L = tb - ta
-            q = math.lcm(fa.denominator, fb.denominator)
-            pa, pb = fa.numerator * (q // fa.denominator), fb.numerator * (q // fb.denominator)
-            an, ad = a.numerator, a.denominator
-            M = ad * 2 * L * q
-            coef.append((an * 2 * L * q, M - 2 * L * ad * pa, (pb - pa) * ad, M))
-            a += L * (1 - (fa + fb) / 2)
+            M = 4 * L * D * D
+            coef.append((a2 * 2 * L * D, M - 4 * L * D * pa, (pb - pa) * 2 * D, M))
+            a2 += L * (2 * D - pa - pb)
         self._segs = segs
         self._coef = coef
+        a = Fraction(a2, 2 * D)                    # A at the last point
         self._tail = (pts[-1][0], pts[-1][1], a)
         ft = pts[-1][1]
         self._tailc = (pts[-1][0], a.numerator * ft.denominator, (ft.denominator - ft.numerator) * a.denominator,
                        a.denominator * ft.denominator)
-        self._starts = [s[0] for s in segs]
-        # for finish(): each segment's P at its end (floor of A(t_b), from the integer form: for an
-        # integer x, A(t_b) >= x exactly when floor(A(t_b)) >= x), the guess's floats, and the tail's
-        # A as an exact ceiling and a numerator/denominator pair
+        self._starts = [sg[0] for sg in segs]
+        # for finish(): each segment's P at its end (for an integer x, A(t_b) >= x exactly when
+        # floor(A(t_b)) >= x), A at each start (for the guess, as A2 / 2D) and the tail's A as an exact
+        # ceiling and a numerator/denominator pair
         self._pend = [(c0 + c1 * (tb - ta) - c2 * (tb - ta) ** 2) // M
-                      for (ta, tb, _, _, _), (c0, c1, c2, M) in zip(segs, coef)]
-        self._guess = [(float((fb - fa) / (2 * (tb - ta))), float(1 - fa), float(a)) for ta, tb, fa, fb, a in segs]
+                      for (ta, tb, _, _), (c0, c1, c2, M) in zip(segs, coef)]
+        self._a2 = a_start
+        self._d2 = 2 * D
         self._tail_ceil = -((-a.numerator) // a.denominator)
         self._tail_div = (a.numerator, a.denominator, ft.numerator, ft.denominator)
         self.points = pts
@@ -169,8 +179,10 @@ class Profile:
         # solve a + (1 - fa) d - k d^2 = x for d in [0, L], k = (fb - fa) / (2 L), in the
         # cancellation-free form d = 2 (x - a) / (c1 + sqrt(c1^2 - 4 k (x - a))): a close guess, which
         # _first_at_least makes exact
-        k, c1, a = self._guess[i]
-        xa = x - a
+        _, tb, fa, fb = self._segs[i]
+        k = (float(fb) - float(fa)) / (2 * (tb - ta))
+        c1 = 1.0 - float(fa)
+        xa = x - self._a2[i] / self._d2
         d = 2.0 * xa / (c1 + math.sqrt(max(c1 * c1 - 4.0 * k * xa, 0.0)))
         return self._first_at_least(x, max(t0, ta + int(d)), t0)
 
@@ -208,7 +220,7 @@ class Profile:
         if t >= tt:
             return ft
         i = bisect.bisect_right(self._starts, t) - 1
-        ta, tb, fa, fb, _ = self._segs[i]
+        ta, tb, fa, fb = self._segs[i]
         return fa + (fb - fa) * Fraction(t - ta, tb - ta)
 
     def changes(self, sample: int = 2 * TICKS_PER_SECOND):

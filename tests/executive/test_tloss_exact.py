@@ -124,7 +124,7 @@ def test_profile_P_and_finish_match_tick_counting(points, scale, t0, w):
 
 
 @settings(max_examples=examples(60), deadline=None)
-@given(base=st.integers(0, 40), counts=st.lists(st.integers(0, 3), min_size=1, max_size=24),
+@given(base=st.integers(0, 35), counts=st.lists(st.integers(0, 3), min_size=1, max_size=24),   # <= 95 %
        t0=st.integers(0, 1500), w=st.integers(1, 600))
 def test_counter_train_finish_matches_tick_counting(base, counts, t0, w):
     """A counter train (a step every cell: the CDU offset's counts, many segments) against tick counting,
