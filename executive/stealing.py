@@ -145,6 +145,7 @@ class Profile:
                       for (ta, tb, _, _), (c0, c1, c2, M) in zip(segs, coef)]
         self._a2 = a_start
         self._d2 = 2 * D
+        self._kc = [((float(fb) - float(fa)) / (2 * (tb - ta)), 1.0 - float(fa)) for ta, tb, fa, fb in segs]
         self._tail_ceil = -((-a.numerator) // a.denominator)
         self._tail_div = (a.numerator, a.denominator, ft.numerator, ft.denominator)
         self.points = pts
@@ -179,9 +180,7 @@ class Profile:
         # solve a + (1 - fa) d - k d^2 = x for d in [0, L], k = (fb - fa) / (2 L), in the
         # cancellation-free form d = 2 (x - a) / (c1 + sqrt(c1^2 - 4 k (x - a))): a close guess, which
         # _first_at_least makes exact
-        _, tb, fa, fb = self._segs[i]
-        k = (float(fb) - float(fa)) / (2 * (tb - ta))
-        c1 = 1.0 - float(fa)
+        k, c1 = self._kc[i]
         xa = x - self._a2[i] / self._d2
         d = 2.0 * xa / (c1 + math.sqrt(max(c1 * c1 - 4.0 * k * xa, 0.0)))
         return self._first_at_least(x, max(t0, ta + int(d)), t0)
