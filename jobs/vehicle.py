@@ -16,17 +16,22 @@ __all__ = ["VehicleIO"]
 class VehicleIO:
     """The vehicle as the flight program reaches it, kept in step with the machine's clock."""
 
-    __slots__ = ("lm", "_env", "dap")
+    __slots__ = ("lm", "_env", "dap", "_tick")
 
     def __init__(self, lm, env):
         self.lm = lm
         self._env = env
         self.dap = None         # tasks.dap.Dap when the LM131R1 DAP flies the plant: it owns CDUD, DELCDU ...
+        self._tick = -1         # the machine tick the plant was last brought up to
 
     def catch_up(self):
         """The plant brought up to the machine's present instant (returned)."""
         lm = self.lm
-        lm.advance(ticks_to_seconds(self._env.now))
+        now = self._env.now
+        if now != self._tick:
+            # a second advance to the same instant is a no-op (LM.advance), so it is not made
+            self._tick = now
+            lm.advance(ticks_to_seconds(now))
         return lm
 
     # sensors

@@ -624,11 +624,20 @@ class LM:
         return rn - self.rm, vz, vh, tilt
 
     def _check_contact(self):
+        p = self.p
+        # Far above the surface no contact is possible: the surface-relative state is not computed.  Exact:
+        # h below is _surface_rel's (same operations), and with |cos|, |sin| <= 1 the foot height ``low``
+        # exceeds h - |NB_HEIGHT| - |PAD_RADIUS|, so with the 1-m margin (float error ~1e-12 m) neither
+        # test below can hold while h exceeds the clearance.
+        r0, r1, r2 = self.r
+        clearance = abs(p["NB_HEIGHT"]) + abs(p["PAD_RADIUS"]) + max(p["PROBE_LENGTH"], 0.0) + 1.0
+        if sqrt(r0 * r0 + r1 * r1 + r2 * r2) - self.rm > clearance:
+            return
         h, vz, vh, tilt = self._surface_rel()
         st = sin(radians(tilt))
         ct = cos(radians(tilt))
-        low = h - self.p["NB_HEIGHT"] * ct - self.p["PAD_RADIUS"] * st
-        first = self.contact is None and low <= self.p["PROBE_LENGTH"]
+        low = h - p["NB_HEIGHT"] * ct - p["PAD_RADIUS"] * st
+        first = self.contact is None and low <= p["PROBE_LENGTH"]
         if first or low <= 0.0:
             rec = {"t_s": self.t, "vz_mps": vz, "vh_mps": vh, "tilt_deg": tilt}
             if first:
