@@ -163,8 +163,8 @@ def _paxis(m, fp):
     d = fp.dap
     entry = m.env.now
     cdu = d.cdu_counts()
-    inputs = gdap.PassInputs(cdu=cdu, mode=d.mode(), loscalar=(entry // LOSCALAR_TICKS) & 0o37777,
-                             time6=d.time6())
+    mode = "ATT_HOLD" if fp.vehicle.crew["attitude_hold"] else "AUTO"          # d.mode() written out
+    inputs = gdap.PassInputs(cdu=cdu, mode=mode, loscalar=(entry // LOSCALAR_TICKS) & 0o37777, time6=d.time6())
     res = gdap.dap_pass(d.state, inputs)
     front = res.front
     yield (W, d.ticks(front), 0)
@@ -282,7 +282,12 @@ def t5rupt(m, fp):
 
 
 def register(m, fp) -> None:
-    m.vectors["T5"] = lambda m: t5rupt(m, fp)
+    if fp.dap is not None:
+        # t5rupt's first test decided once (fp.dap is set before register and never changes): the pass's
+        # generator itself, without a ``yield from`` level on each of its operations
+        m.vectors["T5"] = lambda m: _paxis(m, fp)
+    else:
+        m.vectors["T5"] = lambda m: t5rupt(m, fp)
     if fp.dap is not None:
         m.vectors["T6"] = lambda m: t6rupt_handler(m, fp)
         m.entries["1/ACCSET"] = lambda m, job: accset(m, job, fp)

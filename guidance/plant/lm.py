@@ -532,7 +532,18 @@ class LM:
             lo = -self.manual_pulses
             hi = self.sat_pulses - self.manual_pulses
             self.counter = min(max(self.counter + dn, lo), hi)
-        fc1 = self._demand()
+        # _demand() written out (same operations; max then min as the comparisons they make)
+        crew = self.crew
+        if crew["auto_throttle"]:
+            fc1 = (self.manual_pulses + self.counter) * self.pulse_n
+        else:
+            fc1 = crew["manual_thrust_N"]
+        lo = self.f_min
+        if lo > fc1:
+            fc1 = lo
+        hi = self.f_stop
+        if hi < fc1:
+            fc1 = hi
         self.fc = fc1
         # --- first-order engine lag, exact for the demand ramping linearly from fc0 to fc1 over the step
         tau = p["ENGINE_TAU"]
@@ -576,7 +587,8 @@ class LM:
         dm = (kn * dm[0], kn * dm[1], kn * dm[2])
         # --- translation: constant thrust acceleration, gravity at the mid-point
         m0 = self.mass
-        mdot = favg / (self._isp(favg) * p["G0"])
+        isp_min = p["ISP_MIN"]                                          # _isp(favg) written out
+        mdot = favg / ((isp_min + (p["ISP_MAX"] - isp_min) * (favg / p["F_NOM"] - 0.1) / 0.9) * p["G0"])
         m1 = m0 - mdot * h
         at = favg / (0.5 * (m0 + m1))
         self.mass = m1
