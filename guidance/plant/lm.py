@@ -582,9 +582,11 @@ class LM:
             self.w = w1
             d1 = self._thrust_dir(gim1)
         self._dir = d1
-        dm = (d0[0] + d1[0], d0[1] + d1[1], d0[2] + d1[2])            # add, then scale(1 / norm)
-        kn = 1.0 / sqrt(dm[0] * dm[0] + dm[1] * dm[1] + dm[2] * dm[2])
-        dm = (kn * dm[0], kn * dm[1], kn * dm[2])
+        # (the tuples of the vector arithmetic below are written out as scalars: the same operations in the
+        # same order)
+        dm0, dm1, dm2 = d0[0] + d1[0], d0[1] + d1[1], d0[2] + d1[2]      # add, then scale(1 / norm)
+        kn = 1.0 / sqrt(dm0 * dm0 + dm1 * dm1 + dm2 * dm2)
+        dm0, dm1, dm2 = kn * dm0, kn * dm1, kn * dm2
         # --- translation: constant thrust acceleration, gravity at the mid-point
         m0 = self.mass
         isp_min = p["ISP_MIN"]                                          # _isp(favg) written out
@@ -592,21 +594,23 @@ class LM:
         m1 = m0 - mdot * h
         at = favg / (0.5 * (m0 + m1))
         self.mass = m1
-        r, v = self.r, self.v
-        rmid = (r[0] + v[0] * 0.5 * h, r[1] + v[1] * 0.5 * h, r[2] + v[2] * 0.5 * h)
-        rr = rmid[0] * rmid[0] + rmid[1] * rmid[1] + rmid[2] * rmid[2]
+        r0, r1, r2 = self.r
+        v0, v1, v2 = self.v
+        x0, x1, x2 = r0 + v0 * 0.5 * h, r1 + v1 * 0.5 * h, r2 + v2 * 0.5 * h      # the mid-point
+        rr = x0 * x0 + x1 * x1 + x2 * x2
         k = -self.mu / (rr * sqrt(rr))
-        a = (at * dm[0] + k * rmid[0], at * dm[1] + k * rmid[1], at * dm[2] + k * rmid[2])
-        self.r = (r[0] + v[0] * h + 0.5 * a[0] * h * h, r[1] + v[1] * h + 0.5 * a[1] * h * h,
-                  r[2] + v[2] * h + 0.5 * a[2] * h * h)
-        self.v = (v[0] + a[0] * h, v[1] + a[1] * h, v[2] + a[2] * h)
+        t0, t1, t2 = at * dm0, at * dm1, at * dm2                                    # thrust acceleration
+        a0, a1, a2 = t0 + k * x0, t1 + k * x1, t2 + k * x2
+        self.r = (r0 + v0 * h + 0.5 * a0 * h * h, r1 + v1 * h + 0.5 * a1 * h * h,
+                  r2 + v2 * h + 0.5 * a2 * h * h)
+        self.v = (v0 + a0 * h, v1 + a1 * h, v2 + a2 * h)
         # --- PIPAs: non-gravitational delta-V in pulses (plus bias)
         kp = self._kpipa
         b = self.pipa_bias
         acc = self.pipa_acc
-        acc[0] += (at * dm[0] + b[0]) * h * kp
-        acc[1] += (at * dm[1] + b[1]) * h * kp
-        acc[2] += (at * dm[2] + b[2]) * h * kp
+        acc[0] += (t0 + b[0]) * h * kp
+        acc[1] += (t1 + b[1]) * h * kp
+        acc[2] += (t2 + b[2]) * h * kp
         self.t += h
         self._check_contact()
 
