@@ -113,13 +113,19 @@ class Processor:
             if label != self._hold_last:
                 self._hold_last = label
                 self.trace.emit(now, "hold", label, a.level, a.id)
+        g = self._gen = self._gen + 1
         if target >= _HALF_NEVER:
-            self._gen += 1
+            return
+        # The work ends at or after the horizon, where the interrupt request queued for it comes first and
+        # reschedules this work: no wake-up is queued.  The end is at least now + target (no stealing
+        # model gives more processor ticks than elapse: P(t) - P(now) <= t - now), so that test comes
+        # first and finish() is asked only when it cannot decide.
+        horizon = self._horizon
+        if now + target >= horizon and a is not self.rupt and not (a is self.cur and a.inhint):
+            self._suppressed = True
             return
         t = self._finish(now, target)
-        g = self._gen = self._gen + 1
-        if t >= self._horizon and a is not self.rupt and not (a is self.cur and a.inhint):
-            # the interrupt request queued for the horizon comes first and reschedules this work
+        if t >= horizon and a is not self.rupt and not (a is self.cur and a.inhint):
             self._suppressed = True
             return
         self._suppressed = False

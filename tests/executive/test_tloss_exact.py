@@ -157,3 +157,12 @@ def test_machine_job_ends_where_the_model_says(model, w):
     assert acc["busy"] == (21 + w + 40) * 12
     assert acc["busy"] + acc["idle"] + acc["stolen"] == acc["elapsed"] == end + 1
     assert acc["stolen"] == (end + 1) - model.P(end + 1)
+
+
+@settings(max_examples=examples(60), deadline=None)
+@given(model=models_st, t0=st.integers(0, 5000), d=st.integers(0, 5000), w=st.integers(0, 3000))
+def test_no_model_gives_more_processor_time_than_elapses(model, t0, d, w):
+    """P(t0 + d) - P(t0) <= d, so finish(t0, w) >= t0 + w: the dispatcher's horizon test (Processor._schedule)
+    decides from now + w alone when that already reaches the horizon."""
+    assert 0 <= model.P(t0 + d) - model.P(t0) <= d
+    assert model.finish(t0, w) >= t0 + w
