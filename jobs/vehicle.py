@@ -30,8 +30,8 @@ class VehicleIO:
         now = self._env.now
         if now != self._tick:
             # a second advance to the same instant is a no-op (LM.advance), so it is not made
-            self._tick = now
             lm.advance(ticks_to_seconds(now))
+            self._tick = now
         return lm
 
     # sensors
