@@ -532,7 +532,18 @@ class LM:
             lo = -self.manual_pulses
             hi = self.sat_pulses - self.manual_pulses
             self.counter = min(max(self.counter + dn, lo), hi)
-        fc1 = self._demand()
+        # _demand() written out (same operations; max then min as the comparisons they make)
+        crew = self.crew
+        if crew["auto_throttle"]:
+            fc1 = (self.manual_pulses + self.counter) * self.pulse_n
+        else:
+            fc1 = crew["manual_thrust_N"]
+        lo = self.f_min
+        if lo > fc1:
+            fc1 = lo
+        hi = self.f_stop
+        if hi < fc1:
+            fc1 = hi
         self.fc = fc1
         # --- first-order engine lag, exact for the demand ramping linearly from fc0 to fc1 over the step
         tau = p["ENGINE_TAU"]
@@ -571,30 +582,35 @@ class LM:
             self.w = w1
             d1 = self._thrust_dir(gim1)
         self._dir = d1
-        dm = (d0[0] + d1[0], d0[1] + d1[1], d0[2] + d1[2])            # add, then scale(1 / norm)
-        kn = 1.0 / sqrt(dm[0] * dm[0] + dm[1] * dm[1] + dm[2] * dm[2])
-        dm = (kn * dm[0], kn * dm[1], kn * dm[2])
+        # (the tuples of the vector arithmetic below are written out as scalars: the same operations in the
+        # same order)
+        dm0, dm1, dm2 = d0[0] + d1[0], d0[1] + d1[1], d0[2] + d1[2]      # add, then scale(1 / norm)
+        kn = 1.0 / sqrt(dm0 * dm0 + dm1 * dm1 + dm2 * dm2)
+        dm0, dm1, dm2 = kn * dm0, kn * dm1, kn * dm2
         # --- translation: constant thrust acceleration, gravity at the mid-point
         m0 = self.mass
-        mdot = favg / (self._isp(favg) * p["G0"])
+        isp_min = p["ISP_MIN"]                                          # _isp(favg) written out
+        mdot = favg / ((isp_min + (p["ISP_MAX"] - isp_min) * (favg / p["F_NOM"] - 0.1) / 0.9) * p["G0"])
         m1 = m0 - mdot * h
         at = favg / (0.5 * (m0 + m1))
         self.mass = m1
-        r, v = self.r, self.v
-        rmid = (r[0] + v[0] * 0.5 * h, r[1] + v[1] * 0.5 * h, r[2] + v[2] * 0.5 * h)
-        rr = rmid[0] * rmid[0] + rmid[1] * rmid[1] + rmid[2] * rmid[2]
+        r0, r1, r2 = self.r
+        v0, v1, v2 = self.v
+        x0, x1, x2 = r0 + v0 * 0.5 * h, r1 + v1 * 0.5 * h, r2 + v2 * 0.5 * h      # the mid-point
+        rr = x0 * x0 + x1 * x1 + x2 * x2
         k = -self.mu / (rr * sqrt(rr))
-        a = (at * dm[0] + k * rmid[0], at * dm[1] + k * rmid[1], at * dm[2] + k * rmid[2])
-        self.r = (r[0] + v[0] * h + 0.5 * a[0] * h * h, r[1] + v[1] * h + 0.5 * a[1] * h * h,
-                  r[2] + v[2] * h + 0.5 * a[2] * h * h)
-        self.v = (v[0] + a[0] * h, v[1] + a[1] * h, v[2] + a[2] * h)
+        t0, t1, t2 = at * dm0, at * dm1, at * dm2                                    # thrust acceleration
+        a0, a1, a2 = t0 + k * x0, t1 + k * x1, t2 + k * x2
+        self.r = (r0 + v0 * h + 0.5 * a0 * h * h, r1 + v1 * h + 0.5 * a1 * h * h,
+                  r2 + v2 * h + 0.5 * a2 * h * h)
+        self.v = (v0 + a0 * h, v1 + a1 * h, v2 + a2 * h)
         # --- PIPAs: non-gravitational delta-V in pulses (plus bias)
         kp = self._kpipa
         b = self.pipa_bias
         acc = self.pipa_acc
-        acc[0] += (at * dm[0] + b[0]) * h * kp
-        acc[1] += (at * dm[1] + b[1]) * h * kp
-        acc[2] += (at * dm[2] + b[2]) * h * kp
+        acc[0] += (t0 + b[0]) * h * kp
+        acc[1] += (t1 + b[1]) * h * kp
+        acc[2] += (t2 + b[2]) * h * kp
         self.t += h
         self._check_contact()
 
@@ -624,11 +640,20 @@ class LM:
         return rn - self.rm, vz, vh, tilt
 
     def _check_contact(self):
+        p = self.p
+        # Far above the surface no contact is possible: the surface-relative state is not computed.  Exact:
+        # h below is _surface_rel's (same operations), and with |cos|, |sin| <= 1 the foot height ``low``
+        # exceeds h - |NB_HEIGHT| - |PAD_RADIUS|, so with the 1-m margin (float error ~1e-12 m) neither
+        # test below can hold while h exceeds the clearance.
+        r0, r1, r2 = self.r
+        clearance = abs(p["NB_HEIGHT"]) + abs(p["PAD_RADIUS"]) + max(p["PROBE_LENGTH"], 0.0) + 1.0
+        if sqrt(r0 * r0 + r1 * r1 + r2 * r2) - self.rm > clearance:
+            return
         h, vz, vh, tilt = self._surface_rel()
         st = sin(radians(tilt))
         ct = cos(radians(tilt))
-        low = h - self.p["NB_HEIGHT"] * ct - self.p["PAD_RADIUS"] * st
-        first = self.contact is None and low <= self.p["PROBE_LENGTH"]
+        low = h - p["NB_HEIGHT"] * ct - p["PAD_RADIUS"] * st
+        first = self.contact is None and low <= p["PROBE_LENGTH"]
         if first or low <= 0.0:
             rec = {"t_s": self.t, "vz_mps": vz, "vh_mps": vh, "tilt_deg": tilt}
             if first:
