@@ -75,7 +75,8 @@ class Constant:
     def finish(self, t0: int, w: int) -> int:
         # smallest t with floor(t (q-p)/q) >= X  <=>  t >= X q / (q-p)
         x = (t0 * self._qp) // self._q + w
-        return -((-x * self._q) // self._qp)
+        t = -((-x * self._q) // self._qp)
+        return t if t > t0 else t0             # w = 0: t0 itself (the formula alone may give an earlier tick)
 
     def fraction_at(self, t: int) -> Fraction:
         return self.f
@@ -338,7 +339,7 @@ class Bursts:
         # P over one period rises by period - b; invert piecewise
         free = self.period - self.b
         if x <= self.phase:
-            return x
+            return x if x > t0 else t0         # w = 0: t0 itself
         y = x - self.phase  # processor ticks needed after the phase point
         k, r = divmod(y, free)
         if r == 0:
