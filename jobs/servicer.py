@@ -47,6 +47,8 @@ def servicer(m, job, fp):
     if fp.dap is not None:
         # SERVOUT: USEQRJTS and 1/ACCS by BANKCALL (SERVICER p.857-858), before AVGEXIT: job work at PRIO 20
         yield from servicer_accs(m, fp)
+    else:
+        yield m.w("jobs", "SERVOUT_ACCS", interp=True)     # 1/ACCS at its fixed cost_model 7.2 share
     yield m.w("jobs", "SERVOUT_TAIL", interp=True)
     if fp.p63 is not None and not fp.p63.zoomed:    # AVGEXIT = DSP2CADR until P63ZOOM (jobs/p63.py)
         yield from dsp2cadr(m, job, fp)

@@ -98,8 +98,9 @@ def test_overrun_is_bailout_32000_and_the_dap_restarts_through_dapidler():
 
 
 def test_one_over_accs_runs_in_servicer():
-    """1/ACCS is SERVICER job work: with it, the SERVICER job's processor time in each 2-s window exceeds the
-    approximation's (same guidance, no 1/ACCS) by exactly one costed 1/ACCS path."""
+    """1/ACCS is SERVICER job work: with it, the SERVICER job's processor time in each 2-s window differs from
+    the approximation's (same guidance, 1/ACCS at its fixed cost_model 7.2 share SERVOUT_ACCS) by exactly one
+    costed 1/ACCS path less that share (1/ACCS is charged once, not twice)."""
     s, recs, _ = _run("hover-lr-bypassed", 10.0)
     tr = Trace()
     cfg = runner.build_config("hover-lr-bypassed", duration_s=10.0)
@@ -113,8 +114,9 @@ def test_one_over_accs_runs_in_servicer():
     assert set(new) == set(old) and len(new) >= 4
     c = functools.partial(COSTS, "dap")
     paths = {c("ONE_OVER_ACCS") + c(x) for x in ("TIMEGMBL", "ONE_OVER_ACCS_DOWNGTS", "ONE_OVER_ACCS_INGTS")}
+    share = COSTS("jobs", "SERVOUT_ACCS")
     for w0 in new:
-        assert (new[w0] - old[w0]) // 12 in paths and (new[w0] - old[w0]) % 12 == 0
+        assert (new[w0] - old[w0]) // 12 + share in paths and (new[w0] - old[w0]) % 12 == 0
 
 
 def test_detail_trace_of_the_disturbed_hover_keeps_the_invariants():

@@ -57,14 +57,15 @@ def test_lm131r1_hover_reads_and_incorporates_every_pass():
 
 def test_below_hlroff_the_permit_goes_and_v57_brings_it_back_for_one_pass():
     sets = (("initial.h_m", 12.0), ("crew", [{"t_s": 0.0, "action": "attitude", "value": "hold"},
-                                             {"t_s": 5.0, "action": "keys", "value": "V57E"}]))
+                                             {"t_s": 4.85, "action": "keys", "value": "V57E"}]))
     s, rec = _run(duration_s=12.0, sets=sets)
     r12 = _r12(rec)
     charin = [t for t, k, n, d in rec if k == "job_new" and n == "CHARIN"]
-    assert len(charin) == 4 and 5.0 * TPS <= charin[0] and charin[-1] < 7.0 * TPS   # V, 5, 7, E
+    assert len(charin) == 4 and 4.85 * TPS <= charin[0] and charin[-1] < 6.5 * TPS   # V, 5, 7, E
     lroff = [("LR_LROFF" in path, lrinh) for t, path, _, lrinh in r12]
-    # passes at 2, 4, 6, 8, 10 s: the first clears LRINH; 4 s skips LROFF?; V57's ENTER (6.5 s) comes in
-    # the 6 s pass after its NOREASON (that R12 ends ~0.5 s in), so it ends with LRINH set; the 8 s pass
+    # passes at 2, 4, 6, 8, 10 s: the first clears LRINH; 4 s skips LROFF?; V57's ENTER (6.36 s) comes in
+    # the 6 s pass after its NOREASON (that R12 ends ~0.5 s in), so it ends with LRINH set (keyed at 4.85 s:
+    # with 1/ACCS charged once in SERVOUT the 6 s pass's R12 ends at 6.45 s, before an ENTER at 6.5 s); the 8 s pass
     # runs LROFF? and clears it again; 10 s skips it
     assert lroff == [(True, False), (False, False), (False, True), (True, False), (False, False)]
     assert not any("LR_POS_INCORP" in path for _, path, _, _ in r12)
