@@ -36,13 +36,16 @@ from executive import ops
 from executive.clock import TICKS_PER_MS, seconds_to_ticks
 from guidance import lr
 
-__all__ = ["RadarDevice", "lrhjob", "lrvjob", "rdgims", "higatjob", "r12read", "register", "ALT_READ_MS",
+__all__ = ["RadarDevice", "lrhjob", "lrvjob", "rdgims", "higatjob", "r12read", "register", "ALT_READ_MS", "ALT_SAMPLES",
+           "VEL_SAMPLES",
            "VEL_READ_MS", "VEL_SAMPLE_AT_MS", "R12_VEL_SAMPLE_MS", "R12_SEQUENCE", "HIGATE_LIMIT_S",
            "ALARM_523", "LRPOS2_CHECK_S"]
 
 ALT_READ_MS = 95       # SERVICER p.886 LRHJOB: "GOES TO SLEEP WHILE THE SAMPLING IS DONE -- ABOUT 95 MS"
 VEL_READ_MS = 500      # SERVICER p.885 LRVJOB: "5 VELOCITY SAMPLES ... ABOUT 500 MS"
 VEL_SAMPLE_AT_MS = 170  # the five samples' mean, taken at RDGIMS's time: "AT ABOUT THE MIDPOINT" (p.887)
+ALT_SAMPLES = 1        # Luminary099 p.554 LRALT: TC INITREAD -1 "ONE SAMPLE PER READING"
+VEL_SAMPLES = 5        # Luminary099 SERVICER LRVEL: CAF FIVE "SPECIFY FIVE SAMPLES" to INITREAD (NSAMP, SAMPLIM)
 R12_VEL_SAMPLE_MS = 78  # estimated: one LRVEL sample; 2 V + 1 H (95 ms) fill the 250 ms before PIPTIME
 R12_SEQUENCE = ("V", "V", "H", "V", "V", "V")   # Luminary210 SERVICER p.861 comment at WAITLIST R12READ
 HIGATE_LIMIT_S = 22    # SERVICER p.888 HIGATJOB: "IF THE LR ANTENNA ACHIEVES POSITION 2 WITHIN 22 SECONDS"
@@ -82,20 +85,28 @@ def _sample(fp, kind: str, axis: int) -> dict:
     return fp.vehicle.radar(kind, axis)
 
 
-def _read(m, job, fp, duration_ms: int, key, kind: str, axis: int = 0, sample_at_ms: int | None = None):
-    """INITREAD for a read of ``duration_ms``, then RADSTALL (sleep until GOODEND, or BAILOUT 1210).
-    Returns the reading (guidance/plant/radar.py), taken ``sample_at_ms`` into the read (default its end)."""
+def _read(m, job, fp, duration_ms: int, key, kind: str, axis: int = 0, sample_at_ms: int | None = None,
+          samples: int = 1):
+    """INITREAD for a read of ``duration_ms`` in ``samples`` equal samples, then RADSTALL (sleep until
+    GOODEND, or BAILOUT 1210).  Every sample ends in a RADARUPT (RADAREAD); the last one's GOODEND wakes
+    the job, the others start the next sample (NSAMP counted down).  Returns the reading
+    (guidance/plant/radar.py), taken ``sample_at_ms`` into the read (default its end)."""
     at = duration_ms if sample_at_ms is None else sample_at_ms
     now = m.env.now
     dev = fp.radar_device
+    read_ticks = duration_ms * TICKS_PER_MS
     if not fp.radar_interlock:                 # each read wakes its own job (no RADCADR model)
+        for k in range(1, samples):
+            m.at(now + read_ticks * k // samples, _sample_next, m, fp, None)
         m.at(now + at * TICKS_PER_MS, _take, fp, key, kind, axis)
-        m.at(now + duration_ms * TICKS_PER_MS, _radar_wake, m, key)
+        m.at(now + read_ticks, _radar_wake, m, key)
         yield ops.sleep(key)
         return dev.samples.pop(key, None)
     rid = dev.initread()
+    for k in range(1, samples):
+        m.at(now + read_ticks * k // samples, _sample_next, m, fp, rid)
     m.at(now + at * TICKS_PER_MS, _take, fp, rid, kind, axis)
-    m.at(now + duration_ms * TICKS_PER_MS, _sample_end, m, fp, rid)
+    m.at(now + read_ticks, _sample_end, m, fp, rid)
     if dev.reader is not None:                 # STALL: RADCADR holds another job's CADR -> MODABORT
         yield from m.bailout(m.codes["radar_busy"])
         return None
@@ -110,6 +121,18 @@ def _take(fp, slot, kind: str, axis: int) -> None:
     if isinstance(slot, int) and slot != dev.read:     # replaced by a newer INITREAD, or a restart since
         return
     dev.samples[slot] = _sample(fp, kind, axis)
+
+
+def _sample_next(m, fp, rid: int | None) -> None:
+    """RADARUPT at the end of a sample that is not a read's last (RADAREAD: the sample summed, NSAMP
+    counted down, the next sample started); nothing when the read was replaced or a restart came since."""
+    if rid is not None and rid != fp.radar_device.read:
+        return
+
+    def handler(m):
+        yield m.w("interrupts", "RADARUPT")
+    m.vectors["RADAR"] = handler
+    m.request("RADAR")
 
 
 def _sample_end(m, fp, rid: int) -> None:
@@ -138,7 +161,7 @@ def _radar_wake(m, key):
 def lrhjob(m, job, fp):
     """LRHJOB: LRALT (one altitude sample, about 95 ms), RADSTALL until RADARUPT, store the reading."""
     yield m.w("jobs", "LRHJOB")
-    reading = yield from _read(m, job, fp, ALT_READ_MS, ("LRH", job.id), "altitude")
+    reading = yield from _read(m, job, fp, ALT_READ_MS, ("LRH", job.id), "altitude", samples=ALT_SAMPLES)
     if reading is not None:
         lr.store_altitude(fp.e, reading)
 
@@ -150,7 +173,8 @@ def lrvjob(m, job, fp):
     yield from m.waitlist(17, "RDGIMS")
     yield ops.REL_OP
     axis = lr.next_vselect(fp.e.VSELECT)
-    reading = yield from _read(m, job, fp, VEL_READ_MS, ("LRV", job.id), "velocity", axis, VEL_SAMPLE_AT_MS)
+    reading = yield from _read(m, job, fp, VEL_READ_MS, ("LRV", job.id), "velocity", axis, VEL_SAMPLE_AT_MS,
+                               samples=VEL_SAMPLES)
     if reading is not None:
         lr.store_velocity(fp.e, reading)
 
