@@ -65,6 +65,16 @@ History of regenerations (each with the reason, and what was shown to stay the s
   the merged tree.  The rk4_10ms copies (MAX_STEP 0.01) equal the radar branch's fixtures with the
   summaries' ``phases`` key removed; the fixtures at MAX_STEP 0.1 differ from the rk4_10ms copies only in
   ``trace_sha256`` and ``schedule_sha256`` of the cases with a touchdown (summaries equal).
+- 2026-12-22, issue 13 load census (branch a11fid): three cost fixes against the listing and cost_model
+  0a/7.2 -- SERVOUT no longer charges 1/ACCS twice (SERVOUT_TAIL 1,874 -> 174 MCT beside the DAP's
+  by-path 1/ACCS; SERVOUT_ACCS 1,700 only with the fixed-cost DAP), the V06N64/V06N63 display jobs at
+  the measured V06N60 pass (2,640 -> 5,773 MCT), and four more RADARUPTs per LR velocity read (five
+  samples).  Both sets regenerated; each new case still differs from its rk4_10ms copy only in
+  ``trace_sha256`` and ``schedule_sha256`` of the cases with a touchdown (summaries equal; ramp_profile
+  identical).  What moved (old -> new): a13_sources busy 81.35 -> 80.57 %, its two 01466 25.619 / 29.631
+  -> 25.548 / 29.566 s, 3 omissions kept; hold_rod_const10 busy 85.19 -> 86.11 %, omissions 5 -> 2;
+  ramp_profile (LRBYPASS) busy 73.53 -> 73.04 %, omissions 1 -> 0; restart_bursts keeps its one 31202
+  (10.015973 -> 10.014789 s) and 1 restart, omissions 2 -> 1.
 
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
