@@ -95,10 +95,12 @@ def test_redesignation_moves_the_touchdown():
     # 100 s); at the slant ranges of P64 (kilometres at 40 s) one 2-deg click alone moves the site by
     # well over 35 m per km, so the site moves by more than 100 m
     assert np.linalg.norm(site1 - site0) > 100.0
-    # P64 re-targets the new site and hands P66 the same approach geometry relative to it, so the LM
-    # lands as far from the redesignated site as the nominal run does from its own: the touchdown
-    # moves with the site (15 m: the hand-over times differ by a few seconds of lunar rotation)
-    assert np.linalg.norm((td1 - site1) - (td0 - site0)) < 15.0
+    # P64 re-targets the new site and hands P66 about the same approach geometry relative to it, so the
+    # touchdown moves with the site (215 m) by about as much (190 m); what differs is P66's own drift, which
+    # no site steers: measured 52 m (the redesignated run hands over at 134.6 s instead of 140.6 s and
+    # lands 120 m short of its site, the nominal 170 m short of its own; 14.7 m while SERVOUT charged
+    # 1/ACCS twice and the hand-over came one pass later)
+    assert np.linalg.norm((td1 - site1) - (td0 - site0)) < 60.0
     assert np.linalg.norm(td1 - td0) > 100.0
 
 

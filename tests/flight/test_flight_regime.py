@@ -18,8 +18,8 @@ import pytest
 from flight_runs import codes, summary, traced
 
 TPS = 1_024_000
-FIRST_OMISSION, FIRST_1466 = 26, 32      # % TLOSS, constant levels, hover-lr-bypassed
-OVERRUN_LOOP = 58                         # every 2-s cycle restarts on 32000 before any test
+FIRST_OMISSION, FIRST_1466 = 26, 34      # % TLOSS, constant levels, hover-lr-bypassed (1466: 32 while 1/ACCS was charged twice)
+OVERRUN_LOOP = 60                         # every 2-s cycle restarts on 32000 before any test (58 before the 1/ACCS fix)
 LOCKOUT = 52                              # the ramp: from here on at most one pass gets through
 
 
@@ -66,13 +66,13 @@ def test_ramp_thresholds_and_order():
     q = s["p66"]
     om_pct = pct(q["first_omission_s"] * TPS)
     al_pct = pct(q["first_01466_s"] * TPS)
-    assert om_pct == pytest.approx(27.0, abs=1.5)
+    assert om_pct == pytest.approx(28.7, abs=1.5)      # measured 28.65 % (27.0 while 1/ACCS was charged twice)
     assert al_pct == pytest.approx(33.4, abs=1.5)
     tests = [(pct(t), d[2]) for t, k, n, d in rec if k == "p66_test"]
     thr = [pct(t) for t, k, n, d in rec if k == "throttle"]
     # lock-out: from 52 % on at most one pass gets through, and from 57 % no throttling at all
     late = [ok for p, ok in tests if p >= LOCKOUT]
-    # (measured: 52.1 % and 52.8 % omitted, 53.9 % on time, then every cycle restarts on 32000)
+    # (measured: 52.9 % and 53.7 % omitted, 54.7 % on time, 56.9 % omitted, then every cycle restarts on 32000)
     assert late and sum(late) <= 1 and len(late) - sum(late) >= 2
     assert not [p for p in thr if p > 57.0]
     assert om_pct <= al_pct < LOCKOUT
@@ -81,16 +81,17 @@ def test_ramp_thresholds_and_order():
 
 # touchdown outcome per regime on a descending scenario (apollo13-p66, 40 m at -1.3 m/s, landing radar on):
 # (TLOSS, omissions, 01466 raised, restarts, touchdown time s or None, soft).
-# Re-measured with the landing radar's whole workload (issue 13: R12 in SERVICER with both incorporations,
-# LRVJOB every pass, the radar-read interlock on): every run to 35 % lands softly; from 25 % a late
-# SERVICER's LRVJOB is still asleep in RADSTALL when LRHTASK's LRHJOB reads: BAILOUT 31210, a restart; at
-# 40 % two 31210s and the omissions bring a hard landing (vz -2.1, vh 2.6 m/s).  With the interlock off the
-# same load gives (25 3 01466 0 27.2) (30 4 01466 1 27.0) (35 7 01466 0 27.9) (40 14 01466 0 31.5), all
-# soft, as before issue 13 (default LM131R1 DAP): (0 0 - 0 27.7) (10 1 - 0 27.9) (20 6 01466 0 28.1)
+# Re-measured after the load census of issue 13 (1/ACCS charged once in SERVOUT, the display jobs at the
+# measured V06N60 pass, a RADARUPT per velocity sample): from 20 % a late SERVICER's LRVJOB is still asleep
+# in RADSTALL when LRHTASK's LRHJOB reads: BAILOUT 31210, one restart (none at 40 %, where the omissions
+# come first); 25 % lands with vh 1.25 m/s (not soft by this test's 1.1); 40 % now lands softly (vz -0.8,
+# vh 1.0).  Before it (the landing radar's whole workload, interlock on): (0 0 - 0 27.9) (10 1 - 0 28.0)
+# (20 6 01466 0 27.8) (25 4 01466 2 27.6) (30 2 - 2 28.5) (35 7 01466 1 27.9) (40 5 01466 2 25.4 hard);
+# before issue 13 (default LM131R1 DAP): (0 0 - 0 27.7) (10 1 - 0 27.9) (20 6 01466 0 28.1)
 # (25 3 01466 0 27.7) (30 3 01466 1 26.8) (35 7 01466 0 27.9) (40 13 01466 0 31.5).
-TOUCHDOWN = [(0, 0, False, 0, 27.9, True), (10, 1, False, 0, 28.0, True), (20, 6, True, 0, 27.8, True),
-             (25, 4, True, 2, 27.6, True), (30, 2, False, 2, 28.5, True), (35, 7, True, 1, 27.9, True),
-             (40, 5, True, 2, 25.4, False)]
+TOUCHDOWN = [(0, 0, False, 0, 27.9, True), (10, 1, False, 0, 28.0, True), (20, 5, True, 1, 28.1, True),
+             (25, 5, True, 1, 27.6, False), (30, 2, False, 1, 27.7, True), (35, 7, True, 1, 27.1, True),
+             (40, 12, True, 0, 31.4, True)]
 
 
 @pytest.mark.parametrize("p,omissions,alarm,restarts,t_td,soft", TOUCHDOWN)
