@@ -3,8 +3,9 @@ does under enough TLOSS, and its throttle commands then jump far beyond nominal 
 
 Measured max_step_pct (largest change of commanded thrust between consecutive throttlings, % of max):
 apollo13-p66 at TLOSS 0: LM131R1 15.5, EARLY-AUTO-P66 14.5 (the descent's own transient);
-hover-lr-bypassed at TLOSS 0-24 %: <= 1.2 for every revision; EARLY-AUTO-P66 hover at 26 %: 3 jobs in
-RODCOMP, 50.7 (thrust limit to limit) and alarm 01410; LM131R1 hover at 26 %: 1.0.
+hover-lr-bypassed at TLOSS 0-24 %: <= 1.2 for every revision (0.51-0.91 since 1/ACCS is charged once);
+EARLY-AUTO-P66 hover at 26 %: 2 or more jobs in RODCOMP, 13.6; LM131R1 hover at 26 %: 1.26, with 9 silent
+omissions (an omitted pass doubles the time between two throttlings, so up to twice the nominal step).
 """
 from __future__ import annotations
 
@@ -40,7 +41,8 @@ def test_nominal_throttle_steps():
             s = summary("hover-lr-bypassed", program=prog, tloss=float(p))
             assert s["throttle"]["max_step_pct"] <= NOMINAL_STEP_HOVER, (prog, p)
     # in flight (throttlings before touchdown): the descent at -1.3 m/s needs well under 1 % steps
-    assert summary("apollo13-p66")["throttle"]["max_step_pct"] == pytest.approx(0.6, abs=0.3)
+    # (measured 0.91; 0.6 while SERVOUT charged 1/ACCS twice)
+    assert summary("apollo13-p66")["throttle"]["max_step_pct"] == pytest.approx(0.9, abs=0.3)
 
 
 @pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
@@ -49,14 +51,17 @@ def test_early_auto_p66_interleaves_in_rodcomp_and_throttle_jumps():
     r1 = summary("hover-lr-bypassed", program="LM131R1", tloss=26.0)
     assert early["rodcomp_max_concurrency"] >= 2
     assert early["p66"]["omissions"] == 0 and "01466" not in codes(early)     # no 2LATE466 in this build
-    # (measured with the default LM131R1 DAP: 15.1 % at 26 %, 50.7 % at 30 %; the fixed-cost stand-in gave
-    # more than 40 % already at 26 %)
+    # (measured with the default LM131R1 DAP: 13.6 % at 26 % (15.1 while 1/ACCS was charged twice); the
+    # fixed-cost stand-in gave more than 40 % already at 26 %)
     assert early["throttle"]["max_step_pct"] > 10 * NOMINAL_STEP_HOVER
-    assert r1["rodcomp_max_concurrency"] == 1 and r1["throttle"]["max_step_pct"] <= NOMINAL_STEP_HOVER
-    # and it stays so at higher TLOSS (seed-independent)
+    # LM131R1 at 26 % omits 9 passes silently: an omission doubles the interval between two throttlings
+    # (measured 1.26)
+    assert r1["rodcomp_max_concurrency"] == 1 and r1["throttle"]["max_step_pct"] <= 2 * NOMINAL_STEP_HOVER
+    # and it stays so at higher TLOSS (seed-independent; measured at 30 %: 3 jobs in RODCOMP and 26.9 % for
+    # both seeds, 50.7 % while 1/ACCS was charged twice)
     for seed in (1, 2):
         s = summary("hover-lr-bypassed", program="EARLY-AUTO-P66", tloss=30.0, seed=seed)
-        assert s["rodcomp_max_concurrency"] >= 2 and s["throttle"]["max_step_pct"] > 40.0
+        assert s["rodcomp_max_concurrency"] >= 2 and s["throttle"]["max_step_pct"] > 20 * NOMINAL_STEP_HOVER
 
 
 @pytest.mark.slow   # over 1.5 s: CI runs it; the quick run stays under a minute
