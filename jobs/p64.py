@@ -61,6 +61,22 @@ def _p64ceed(fp) -> None:
     P64CEED(fp.p64.st)
 
 
+def _guide(m, fp, st):
+    """The guidance pass on the navigated state (guidance.p64.p64_pass), or None after TTF/8CL's failure:
+    ROOTPSRS gave up (8 iterations) -> WHATALM in P63/P64: alarm 01406 and RATESTOP (p64_guidance.md 2.1),
+    and the job ends.  [inference] the pass then ends without new commands (UNFC2, the throttle and the
+    window command keep the last pass's values; TTF keeps the last good value)."""
+    e = fp.e
+    try:
+        return guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
+                             np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
+    except RootFailure:
+        fp.vehicle.dap_stoprate()
+        yield from m.alarm(ALARM_01406)
+        yield ops.END_OP
+        return None
+
+
 def p64_pass(m, job, fp):
     """One P64 pass on the machine.  Returns True when this pass found the phase switch done
     (action STARTP66): the caller continues into STARTP66/P66 in the same job."""
@@ -87,16 +103,8 @@ def p64_pass(m, job, fp):
     yield m.w("jobs", "P64_EXTLOGIC_CGCALC", interp=True)
     yield m.w("jobs", "P64_EXNORM", interp=True)
     mode_before = st.mode
-    try:
-        out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
-                            np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
-    except RootFailure:
-        # TTF/8CL: ROOTPSRS gave up (8 iterations) -> WHATALM in P63/P64: alarm 01406 and RATESTOP
-        # (p64_guidance.md 2.1).  [inference] the pass then ends without new commands (UNFC2, the
-        # throttle and the window command keep the last pass's values; TTF keeps the last good value)
-        fp.vehicle.dap_stoprate()
-        yield from m.alarm(ALARM_01406)
-        yield ops.END_OP
+    out = yield from _guide(m, fp, st)
+    if out is None:
         return False
     if out.action == "STARTP66":
         # the pass is computed at the end of its stretches, so under TLOSS (SERVICER jobs overlapping,
@@ -192,13 +200,8 @@ def _p63_pass(m, job, fp):
         yield m.w("jobs", "P63_TTF8CL", interp=True)
         yield m.w("jobs", "P63_QUADGUID_AFCCALC", interp=True)
         yield m.w("jobs", "P63_CGCALC_EXTLOGIC", interp=True)
-        try:
-            out = guidance_pass(st, np.array(e.R), np.array(e.V), e.PIPTIME, e.MASS,
-                                np.array(e.XNBPIP), np.array(e.YNBPIP), np.array(e.GDT_2))
-        except RootFailure:
-            fp.vehicle.dap_stoprate()
-            yield from m.alarm(ALARM_01406)
-            yield ops.END_OP
+        out = yield from _guide(m, fp, st)
+        if out is None:
             return False
         pm.last = out
         pm.last_p63_piptime = e.PIPTIME
