@@ -76,6 +76,13 @@ History of regenerations (each with the reason, and what was shown to stay the s
   ramp_profile (LRBYPASS) busy 73.53 -> 73.04 %, omissions 1 -> 0; restart_bursts keeps its one 31202
   (10.015973 -> 10.014789 s) and 1 restart, omissions 2 -> 1.
 
+- 2026-12-22 (issue 13, READACCS's phase 5.5 on every revision: LM131R1 SERVICER p.853 and Luminary210
+  p.861 have PIPSDONE's GNUFAZE5 before REDO5.5, as Luminary 099): every case gains one ``phase`` record
+  per READACCS (14 / 49 / 34 / 14); shown: with the ``phase`` records left out the detail traces of all
+  four cases are identical to those before, and both summaries are unchanged (a restart at READACCS's own
+  FINDVAC, which none of these cases has, now resumes at REDO5.5).  Both sets regenerated (rk4_10ms with
+  MAX_STEP = 0.01 as above).
+
 ``python tests/test_speed_equivalence.py --regen`` regenerates ``tests/fixtures/speed/*.json`` (only do that for an
 intended behaviour change; speed optimisations must leave them byte-identical).
 """
