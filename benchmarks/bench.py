@@ -139,13 +139,14 @@ def count_events(cfg):
     return n[0], s["sim_end_s"]
 
 
-def shares(cfg):
-    """Fractions of one descent's wall time spent in the DAP's pass and in the plant (see the module doc)."""
+def timed_parts(cfg, clock=time.perf_counter):
+    """One descent with ``clock``-timed wrappers around the DAP's pass (``guidance.dap.dap_pass``) and the
+    plant (``guidance.plant.lm.LM.advance``, outermost calls only): (dap, plant, total) seconds of
+    ``clock``.  The wrappers are removed afterwards."""
     from guidance import dap as gdap
     from guidance.plant import lm as plant_lm
     acc = {"dap": 0.0, "plant": 0.0}
     depth = [0]
-    clock = time.perf_counter
     dap_pass = gdap.dap_pass
     advance = plant_lm.LM.advance
 
@@ -176,7 +177,13 @@ def shares(cfg):
     finally:
         gdap.dap_pass = dap_pass
         plant_lm.LM.advance = advance
-    dap, plant = acc["dap"] / total, acc["plant"] / total
+    return acc["dap"], acc["plant"], total
+
+
+def shares(cfg):
+    """Fractions of one descent's wall time spent in the DAP's pass and in the plant (see the module doc)."""
+    dap_s, plant_s, total = timed_parts(cfg, time.perf_counter)
+    dap, plant = dap_s / total, plant_s / total
     return {"dap": dap, "plant": plant, "rest": 1.0 - dap - plant}
 
 

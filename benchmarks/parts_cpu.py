@@ -21,50 +21,17 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import bench  # noqa: E402
-from guidance import dap as gdap  # noqa: E402
-from guidance.plant import lm as plant_lm  # noqa: E402
 from tloss import runner  # noqa: E402
 
 
 def parts(cfg) -> dict:
     """CPU seconds of one descent, split into dap, plant and rest (see the module doc)."""
     clock = time.process_time
-    acc = {"dap": 0.0, "plant": 0.0}
-    depth = [0]
-    dap_pass = gdap.dap_pass
-    advance = plant_lm.LM.advance
-
-    def timed_dap(*args, **kw):
-        t = clock()
-        try:
-            return dap_pass(*args, **kw)
-        finally:
-            acc["dap"] += clock() - t
-
-    def timed_advance(self, *args, **kw):
-        if depth[0]:
-            return advance(self, *args, **kw)
-        depth[0] = 1
-        t = clock()
-        try:
-            return advance(self, *args, **kw)
-        finally:
-            depth[0] = 0
-            acc["plant"] += clock() - t
-
-    gdap.dap_pass = timed_dap
-    plant_lm.LM.advance = timed_advance
-    try:
-        c = clock()
-        runner.run(cfg)
-        wrapped = clock() - c
-    finally:
-        gdap.dap_pass = dap_pass
-        plant_lm.LM.advance = advance
+    dap_s, plant_s, wrapped = bench.timed_parts(cfg, clock)
+    dap, plant = dap_s / wrapped, plant_s / wrapped
     c = clock()
     s = runner.run(cfg)
     whole = clock() - c
-    dap, plant = acc["dap"] / wrapped, acc["plant"] / wrapped
     return {"whole": whole, "dap": dap * whole, "plant": plant * whole, "rest": (1.0 - dap - plant) * whole,
             "sim_s": s["sim_end_s"]}
 
