@@ -77,6 +77,20 @@ def _guide(m, fp, st):
         return None
 
 
+def _findcduw_2(m, job, fp, cost: str):
+    """FINDCDUW -2 (the guidance entry): the thrust and window commands to the DAP in PGNCS auto, at the
+    phase's cost (``cost``; FINDCDUW_NOATT in attitude hold, where nothing is loaded).  Returns the
+    guidance.findcduw result (its alarms are raised by the caller)."""
+    e, pad, vehicle = fp.e, fp.pad, fp.vehicle
+    auto = not vehicle.crew["attitude_hold"]
+    yield m.w("jobs", cost if auto else "FINDCDUW_NOATT", interp=True)
+    res = findcduw(e, pad, e.UNFC2, vehicle.cdus(), vehicle.cdud(), pngcs_auto=auto, engine_on=True)
+    if not res.stoprate and auto:
+        vehicle.dap_load(res)
+        m.trace.emit(m.env.now, "attitude", job.name, job.id)
+    return res
+
+
 def p64_pass(m, job, fp):
     """One P64 pass on the machine.  Returns True when this pass found the phase switch done
     (action STARTP66): the caller continues into STARTP66/P66 in the same job."""
@@ -134,13 +148,7 @@ def p64_pass(m, job, fp):
     vehicle.thrust_pulses(pulses)
     # its own kind: "throttle" stays P66's (CNTTHROT counts, metrics p66.throttlings, rule 01466)
     m.trace.emit(m.env.now, "p64_throttle", job.name, job.id, vehicle.thrust_percent(fc), pulses)
-    # FINDCDUW -2: thrust and window commands to the DAP
-    auto = not vehicle.crew["attitude_hold"]
-    yield m.w("jobs", "P64_FINDCDUW" if auto else "FINDCDUW_NOATT", interp=True)
-    res = findcduw(e, pad, e.UNFC2, vehicle.cdus(), vehicle.cdud(), pngcs_auto=auto, engine_on=True)
-    if not res.stoprate and auto:
-        vehicle.dap_load(res)
-        m.trace.emit(m.env.now, "attitude", job.name, job.id)
+    res = yield from _findcduw_2(m, job, fp, "P64_FINDCDUW")
     pm.rows.append((ticks_to_seconds(m.env.now), -float(out.ttf),
                     math.degrees(res.cphi[0]) if res.cphi else None))
     # Memo 194 yaw: the DAP's CDUXD now (after the load: the ramp starts from it) and this pass's
@@ -219,12 +227,7 @@ def _p63_pass(m, job, fp):
     vehicle.thrust_pulses(pulses)
     m.trace.emit(m.env.now, "p63_throttle", job.name, job.id, vehicle.thrust_percent(fc), pulses,
                  bool(e.FCOLD > pad.HIGHCRIT))
-    auto = not vehicle.crew["attitude_hold"]
-    yield m.w("jobs", "P63_FINDCDUW" if auto else "FINDCDUW_NOATT", interp=True)
-    res = findcduw(e, pad, e.UNFC2, vehicle.cdus(), vehicle.cdud(), pngcs_auto=auto, engine_on=True)
-    if not res.stoprate and auto:
-        vehicle.dap_load(res)
-        m.trace.emit(m.env.now, "attitude", job.name, job.id)
+    res = yield from _findcduw_2(m, job, fp, "P63_FINDCDUW")
     for code in res.alarms:
         yield from m.alarm(code)
     # DISPEXIT: group 3 killed ("displays will be restored by next guidance cycle"), then P63DISPS
