@@ -331,8 +331,11 @@ class Engine:
                     msg = str(e).splitlines()[0] if str(e) else type(e).__name__
                     raise InputError(f"cannot reach the Dask scheduler at {self.scheduler}: {msg}") from None
             else:
+                # the local cluster's own logs stay quiet below CRITICAL: at shutdown a worker's last
+                # heartbeat can race the scheduler's close and log an ERROR with a traceback although
+                # every run is in (a failed run reaches the engine as a failed future, and the journal)
                 self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True,
-                                             dashboard_address=None, silence_logs=logging.ERROR)
+                                             dashboard_address=None, silence_logs=logging.CRITICAL)
                 self._client = Client(self._cluster)
             self._pool = self._client.get_executor(pure=False)
         return self
