@@ -33,7 +33,8 @@ from heapq import heappop, heappush
 
 from simpy.events import URGENT, Event, EventPriority
 
-__all__ = ["NORMAL", "Wake", "push", "pusher", "now", "next_time", "queue_and_eids", "run_until"]
+__all__ = ["NORMAL", "Wake", "push", "pusher", "now", "next_time", "queue_and_eids", "reserve_keys",
+           "push_keyed", "run_until"]
 
 NORMAL = 1
 """``simpy.events.NORMAL``: the priority with which ``env.timeout`` schedules."""
@@ -66,6 +67,20 @@ def pusher(env):
 def push(env, t, event) -> None:
     """Put ``event`` on ``env``'s heap at absolute tick ``t`` (see ``pusher``)."""
     heappush(env._queue, (t, NORMAL, next(env._eid), event))
+
+
+def reserve_keys(env, ticks) -> list:
+    """The heap keys ``(tick, NORMAL, eid)`` that ``env.timeout(tick - env.now)`` made now, once for each of
+    ``ticks`` in order, would give those timeouts: the eids are taken from the counter now, so that events
+    pushed later with ``push_keyed`` run exactly where those timeouts would have run, without every one of
+    them sitting on the heap from the start."""
+    eid = env._eid
+    return [(t, NORMAL, next(eid)) for t in ticks]
+
+
+def push_keyed(env, key: tuple, event) -> None:
+    """Put ``event`` on ``env``'s heap under a key from ``reserve_keys``."""
+    heappush(env._queue, key + (event,))
 
 
 def now(env) -> int:

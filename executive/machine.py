@@ -115,10 +115,47 @@ class Machine(Processor, Executive, Waitlist, Restarts, Accounting):
         # TIME6 (processor.arm_t6): the tick of the pending T6RUPT request, or None when TIME6 is stopped
         self.t6_at: int | None = None
         self._t6_gen = 0
-        for t, f in tloss.changes():
-            # each TLOSS change is recorded at its own tick (records stay in tick order)
-            if t <= self.env._now:
-                self.trace.emit(self.env._now, "tloss", "TLOSS", float(f))
+        self._record_tloss_changes(tloss)
+
+    def _record_tloss_changes(self, tloss) -> None:
+        """A ``tloss`` record at each tick where the stolen fraction changes (the model's ``changes``;
+        records stay in tick order).  Those at or before now are emitted at once.  The later ones run
+        exactly where one ``env.timeout`` per change, made now, would run them: their heap keys are
+        taken now (``heap.reserve_keys``), and one walker event carries the changes of one tick at a time
+        onto the heap under the first of that tick's keys (a counter train has tens of thousands of
+        changes; all of them on the heap from the start made every push and pop of the run dearer)."""
+        env, trace = self.env, self.trace
+        tc = getattr(tloss, "trace_changes", None)
+        changes = tc() if tc is not None else [(t, float(f)) for t, f in tloss.changes()]
+        now = env._now
+        later = []
+        for t, f in changes:
+            if t <= now:
+                trace.emit(now, "tloss", "TLOSS", f)
             else:
-                self.env.timeout(t - self.env._now).callbacks.append(
-                    lambda _e, f=float(f): self.trace.emit(self.env._now, "tloss", "TLOSS", f))
+                later.append((t, f))
+        if not later:
+            return
+        keys = heap.reserve_keys(env, [t for t, _ in later])
+        groups = []                                    # (key of the tick's first change, its fractions)
+        for key, (t, f) in zip(keys, later):
+            if groups and groups[-1][0][0] == t:
+                groups[-1][1].append(f)
+            else:
+                groups.append((key, [f]))
+        walk = iter(groups)
+
+        def fire(_event):
+            for f in fractions:
+                trace.emit(env._now, "tloss", "TLOSS", f)
+            step()
+
+        def step():
+            nonlocal fractions
+            nxt = next(walk, None)
+            if nxt is not None:
+                key, fractions = nxt
+                heap.push_keyed(env, key, heap.Wake(None, fire))
+
+        fractions = ()
+        step()

@@ -85,6 +85,10 @@ class Constant:
         """(tick, fraction) where the fraction changes: for the trace."""
         return [(0, self.f)]
 
+    def trace_changes(self):
+        """``changes()`` with each fraction as the float a ``tloss`` trace record carries."""
+        return [(0, float(self.f))]
+
     def describe(self) -> str:
         return f"constant {float(self.f) * 100:.4g} %"
 
@@ -107,36 +111,79 @@ class Profile:
             pts.insert(0, (0, pts[0][1]))
         elif pts[0][0] < 0:
             raise ValueError("profile times must be >= 0")
-        # segments (t_a, t_b, f_a, f_b) and A the integral of (1 - f), all in integers: every fraction is
-        # p / D over one common denominator D, so A(t_a) = A2 / (2 D) with A2 an integer; each segment
-        # carries (c0, c1, c2, M) with floor(A(t_a + d)) = (c0 + c1 d - c2 d^2) // M exactly
-        # (A(t_a + d) = A(t_a) + d - f_a d - (f_b - f_a) d^2 / (2 L), times M = 4 L D^2)
         D = 1
         for _, f in pts:
             D = math.lcm(D, f.denominator)
-        num = [f.numerator * (D // f.denominator) for _, f in pts]
+        self._build([t for t, _ in pts], [f.numerator * (D // f.denominator) for _, f in pts], D)
+        self._points = pts
+
+    @classmethod
+    def from_numerators(cls, ticks, nums, D: int) -> "Profile":
+        """The profile through ``(ticks[i], nums[i] / D)``: the same model ``Profile(points)`` builds from
+        those fractions, made without a ``Fraction`` per point (a counter train has tens of thousands of
+        points).  Checked in integers as ``__init__`` checks: 0 <= nums[i] < D, ticks not decreasing, the
+        first tick >= 0."""
+        ticks = [int(t) for t in ticks]
+        nums = [int(n) for n in nums]
+        D = int(D)
+        if not ticks or len(ticks) != len(nums):
+            raise ValueError("a profile needs at least one point (one numerator per tick)")
+        if D <= 0:
+            raise ValueError("a profile's common denominator must be positive")
+        bad = next((n for n in nums if not 0 <= n < D), None)
+        if bad is not None:
+            raise ValueError(f"a stolen fraction must lie in [0, 1): {bad / D!r}")
+        for ta, tb in zip(ticks, ticks[1:]):
+            if tb < ta:
+                raise ValueError(f"profile times decrease ({ta} then {tb})")
+        if ticks[0] > 0:
+            ticks.insert(0, 0)
+            nums.insert(0, nums[0])
+        elif ticks[0] < 0:
+            raise ValueError("profile times must be >= 0")
+        g = math.gcd(D, *nums)                     # the smallest common denominator, as __init__ has it
+        if g > 1:
+            D //= g
+            nums = [n // g for n in nums]
+        self = cls.__new__(cls)
+        self._build(ticks, nums, D)
+        self._points = None
+        return self
+
+    def _build(self, ticks: list, num: list, D: int) -> None:
+        """Everything P, finish and fraction_at read, from the points as integers ``num[i] / D``."""
+        # segments (t_a, t_b, p_a, p_b) and A the integral of (1 - f), all in integers: every fraction is
+        # p / D over one common denominator D, so A(t_a) = A2 / (2 D) with A2 an integer; each segment
+        # carries (c0, c1, c2, M) with floor(A(t_a + d)) = (c0 + c1 d - c2 d^2) // M exactly
+        # (A(t_a + d) = A(t_a) + d - f_a d - (f_b - f_a) d^2 / (2 L), times M = 4 L D^2)
         segs = []
         coef = []
         a_start = []                               # A2 at each segment's start
         a2 = 0
-        for k in range(len(pts) - 1):
-            ta, fa = pts[k]
-            tb, fb = pts[k + 1]
+        D2 = 2 * D
+        DD4 = 4 * D * D
+        D4 = 4 * D
+        for k in range(len(ticks) - 1):
+            ta = ticks[k]
+            tb = ticks[k + 1]
             if tb == ta:
                 continue
             pa, pb = num[k], num[k + 1]
-            segs.append((ta, tb, fa, fb))
+            segs.append((ta, tb, pa, pb))
             a_start.append(a2)
             L = tb - ta
-            M = 4 * L * D * D
-            coef.append((a2 * 2 * L * D, M - 4 * L * D * pa, (pb - pa) * 2 * D, M))
-            a2 += L * (2 * D - pa - pb)
+            M = L * DD4
+            coef.append((a2 * L * D2, M - L * D4 * pa, (pb - pa) * D2, M))
+            a2 += L * (D2 - pa - pb)
         self._segs = segs
         self._coef = coef
-        a = Fraction(a2, 2 * D)                    # A at the last point
-        self._tail = (pts[-1][0], pts[-1][1], a)
-        ft = pts[-1][1]
-        self._tailc = (pts[-1][0], a.numerator * ft.denominator, (ft.denominator - ft.numerator) * a.denominator,
+        self._D = D
+        self._ticks = ticks
+        self._nums = num
+        a = Fraction(a2, D2)                       # A at the last point
+        ft = Fraction(num[-1], D)
+        self._tail = (ticks[-1], ft, a)
+        self._tailc = (ticks[-1], a.numerator * ft.denominator, (ft.denominator - ft.numerator) * a.denominator,
                        a.denominator * ft.denominator)
         self._starts = [sg[0] for sg in segs]
         # for finish(): each segment's P at its end (for an integer x, A(t_b) >= x exactly when
@@ -145,11 +192,48 @@ class Profile:
         self._pend = [(c0 + c1 * (tb - ta) - c2 * (tb - ta) ** 2) // M
                       for (ta, tb, _, _), (c0, c1, c2, M) in zip(segs, coef)]
         self._a2 = a_start
-        self._d2 = 2 * D
-        self._kc = [((float(fb) - float(fa)) / (2 * (tb - ta)), 1.0 - float(fa)) for ta, tb, fa, fb in segs]
+        self._d2 = D2
+        # the guess's slope terms as floats: n / D is the correctly rounded float of the fraction, as
+        # float(Fraction) is
+        self._kc = [((pb / D - pa / D) / (2 * (tb - ta)), 1.0 - pa / D) for ta, tb, pa, pb in segs]
         self._tail_ceil = -((-a.numerator) // a.denominator)
         self._tail_div = (a.numerator, a.denominator, ft.numerator, ft.denominator)
-        self.points = pts
+
+    @property
+    def points(self) -> list:
+        """The points [(tick, Fraction)], a leading (0, f) added when the first tick was later."""
+        if self._points is None:
+            D = self._D
+            self._points = [(t, Fraction(n, D)) for t, n in zip(self._ticks, self._nums)]
+        return self._points
+
+    def with_step(self, t: int, f) -> "Profile":
+        """This profile plus the stolen fraction ``f`` from tick ``t`` > 0 on: a step at ``t`` (the points
+        before ``t`` kept, the fraction just before ``t`` and the last one at ``t`` + ``f`` after it, every
+        later point raised by ``f``; between two points the fraction at ``t`` is interpolated)."""
+        t = int(t)
+        if t <= 0:
+            raise ValueError("a step needs a tick > 0")
+        f = as_fraction(f)
+        ticks, nums, D = self._ticks, self._nums, self._D
+        lo = bisect.bisect_left(ticks, t)          # ticks[:lo] < t
+        hi = bisect.bisect_right(ticks, t)         # ticks[lo:hi] == t, ticks[hi:] > t
+        if hi > lo:
+            left, right = Fraction(nums[lo], D), Fraction(nums[hi - 1], D)
+        elif hi < len(ticks):
+            ta, tb = ticks[lo - 1], ticks[lo]
+            left = right = Fraction(nums[lo - 1], D) + Fraction(nums[lo] - nums[lo - 1], D) * Fraction(t - ta, tb - ta)
+        else:
+            left = right = Fraction(nums[-1], D)
+        right = right + f
+        E = math.lcm(D, left.denominator, right.denominator, f.denominator)
+        k = E // D
+        step = f.numerator * (E // f.denominator)
+        out_t = ticks[:lo] + [t, t] + ticks[hi:]
+        out_n = ([n * k for n in nums[:lo]] + [left.numerator * (E // left.denominator),
+                                                right.numerator * (E // right.denominator)]
+                 + [n * k + step for n in nums[hi:]])
+        return Profile.from_numerators(out_t, out_n, E)
 
     def P(self, t: int) -> int:
         tt, n0, n1, den = self._tailc
@@ -220,8 +304,8 @@ class Profile:
         if t >= tt:
             return ft
         i = bisect.bisect_right(self._starts, t) - 1
-        ta, tb, fa, fb = self._segs[i]
-        return fa + (fb - fa) * Fraction(t - ta, tb - ta)
+        ta, tb, pa, pb = self._segs[i]
+        return Fraction(pa * (tb - ta) + (pb - pa) * (t - ta), self._D * (tb - ta))
 
     def changes(self, sample: int = 2 * TICKS_PER_SECOND):
         """(tick, fraction) for the trace: every point, and along a sloped segment a sample every
@@ -235,6 +319,26 @@ class Profile:
                     out.append((t, fa + (fb - fa) * Fraction(t - ta, tb - ta)))
                     t += sample
         out.append(self.points[-1])
+        return out
+
+    def trace_changes(self, sample: int = 2 * TICKS_PER_SECOND):
+        """``changes(sample)`` with each fraction as the float a ``tloss`` trace record carries, made from
+        the integer numerators (``n / d`` of two ints is the correctly rounded float, as
+        ``float(Fraction(n, d))`` is) without a ``Fraction`` per point."""
+        ticks, nums, D = self._ticks, self._nums, self._D
+        out = []
+        append = out.append
+        for k in range(len(ticks) - 1):
+            ta, pa = ticks[k], nums[k]
+            append((ta, pa / D))
+            tb, pb = ticks[k + 1], nums[k + 1]
+            if pb != pa and tb > ta:
+                L = tb - ta
+                t = ta + sample
+                while t < tb:
+                    append((t, (pa * L + (pb - pa) * (t - ta)) / (D * L)))
+                    t += sample
+        append((ticks[-1], nums[-1] / D))
         return out
 
     def describe(self) -> str:
@@ -285,8 +389,13 @@ def counter_train(base, cell_ticks: int, counts) -> Profile | Constant:
     cell_ticks = int(cell_ticks)
     if cell_ticks <= 0:
         raise ValueError("counter-train cells must be a positive number of ticks")
+    # every fraction over one denominator: f0 = p0 / q0 and a cell's counts n x 12 / cell_ticks
     f0 = base.f
-    pts = []
+    D = math.lcm(f0.denominator, cell_ticks)
+    base_num = f0.numerator * (D // f0.denominator)
+    per_count = TICKS_PER_MCT * (D // cell_ticks)
+    ticks: list = []
+    nums: list = []
     prev = None
     n_cells = 0
     for k, n in enumerate(counts):
@@ -296,18 +405,20 @@ def counter_train(base, cell_ticks: int, counts) -> Profile | Constant:
         n_cells = k + 1
         if n == prev:
             continue
-        f = f0 + Fraction(n * TICKS_PER_MCT, cell_ticks)
+        v = base_num + n * per_count
         t = k * cell_ticks
-        if pts:
-            pts.append((t, pts[-1][1]))
-        pts.append((t, f))
+        if ticks:
+            ticks.append(t)
+            nums.append(nums[-1])
+        ticks.append(t)
+        nums.append(v)
         prev = n
-    if not pts or (len(pts) == 1 and pts[0][1] == f0):
+    if not ticks or (len(ticks) == 1 and nums[0] == base_num):
         return base
     end = n_cells * cell_ticks
-    pts.append((end, pts[-1][1]))
-    pts.append((end, f0))
-    return Profile(pts)
+    ticks += [end, end]
+    nums += [nums[-1], base_num]
+    return Profile.from_numerators(ticks, nums, D)
 
 
 class Bursts:
@@ -354,6 +465,10 @@ class Bursts:
 
     def changes(self):
         return [(0, Fraction(self.b, self.period))]
+
+    def trace_changes(self):
+        """``changes()`` with the fraction as the float a ``tloss`` trace record carries."""
+        return [(0, float(Fraction(self.b, self.period)))]
 
     def describe(self) -> str:
         return f"bursts of {self.n_mct} MCT every {self.period} ticks ({100 * self.b / self.period:.4g} %)"

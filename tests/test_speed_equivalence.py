@@ -109,6 +109,10 @@ CASES = {
     "a13_sources": dict(scenario="apollo13-p66", duration_s=60.0,
                         tloss_model={"sources": [{"rate": 6400, "start_s": 0.0, "stop_s": 30.0},
                                                  {"rate": 12800, "start_s": 20.0, "stop_s": None}]}),
+    # the open-loop CDU offset's counter train (a Profile of ~2,800 points in 20 s) with a constant added at
+    # an onset: the atlas's hover-disturbed runs (fixture recorded on main at 683aed5, before the
+    # integer-native Profile and the TLOSS-record walker; no touchdown, so both sets are the same)
+    "disturbed_onset": dict(scenario="hover-disturbed", duration_s=20.0, tloss=25.25, onset_s=2.5),
 }
 
 

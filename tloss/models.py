@@ -31,8 +31,6 @@ its *phase*, ``onset_s`` modulo 2 s.  Without ``onset_s`` (or with 0) the model 
 """
 from __future__ import annotations
 
-from fractions import Fraction
-
 from executive.clock import TICKS_PER_MCT, TICKS_PER_SECOND, ms_to_ticks, seconds_to_ticks
 from executive.stealing import Bursts, Constant, Profile, as_fraction, counter_sources, counter_train
 
@@ -79,19 +77,10 @@ def _delayed(model, onset: int):
 
 
 def _add_step(model, onset: int, f):
-    """`model` (a Constant or Profile) plus the stolen fraction `f` from tick `onset` > 0 on."""
-    pts = [(0, model.f)] if isinstance(model, Constant) else list(model.points)
-    before = [p for p in pts if p[0] < onset]
-    at = [p for p in pts if p[0] == onset]
-    after = [p for p in pts if p[0] > onset]
-    if at:
-        left, right = at[0][1], at[-1][1]
-    elif after:
-        (ta, fa), (tb, fb) = before[-1], after[0]
-        left = right = fa + (fb - fa) * Fraction(onset - ta, tb - ta)
-    else:
-        left = right = before[-1][1]
-    return Profile(before + [(onset, left), (onset, right + f)] + [(t, g + f) for t, g in after])
+    """`model` (a Constant or Profile) plus the stolen fraction `f` from tick `onset` > 0 on
+    (``executive.stealing.Profile.with_step``)."""
+    base = Profile([(0, model.f)]) if isinstance(model, Constant) else model
+    return base.with_step(onset, f)
 
 
 def cdu_offset_model(t: dict):

@@ -334,8 +334,11 @@ class Engine:
                 # the local cluster's own logs stay quiet below CRITICAL: at shutdown a worker's last
                 # heartbeat can race the scheduler's close and log an ERROR with a traceback although
                 # every run is in (a failed run reaches the engine as a failed future, and the journal)
-                self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True,
-                                             dashboard_address=None, silence_logs=logging.CRITICAL)
+                import dask
+
+                with dask.config.set(LEAN_WORKER_CONFIG):
+                    self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True,
+                                                 dashboard_address=None, silence_logs=logging.CRITICAL)
                 self._client = Client(self._cluster)
             self._pool = self._client.get_executor(pure=False)
         return self
@@ -375,6 +378,19 @@ class Engine:
         finally:
             for f in futs:
                 f.cancel()
+
+
+LEAN_WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+"""The Dask settings of the local cluster's workers (a ``--scheduler`` cluster keeps its own): no
+statistical profiler (it samples the running batch's stack every 10 ms) and the event loop's tick,
+system and memory monitors woken less often (each wake takes the GIL from the run).  A batch of 16
+hover-disturbed runs in one worker, measured beside the same runs in the plain process: 12 % more CPU a
+run with Dask's defaults, none with these (benchmarks/RESULTS.md, the atlas part)."""
 
 
 def batch_size(n_todo: int, workers: int, executor: str) -> int:

@@ -43,6 +43,30 @@ def test_pushed_wake_runs_exactly_where_an_equal_timeout_would():
     assert heap.next_time(env) is None
 
 
+def test_reserved_keys_run_where_the_timeouts_made_at_reservation_would():
+    """Keys reserved at t = 0 for ticks 5 and 9, pushed only later: the events run exactly where two
+    timeouts made at t = 0 would have run, ahead of a timeout at tick 5 made in between."""
+    def run(reserve: bool) -> list:
+        env = simpy.Environment()
+        seen = []
+        if reserve:
+            k5, k9 = heap.reserve_keys(env, [5, 9])
+        else:
+            env.timeout(5).callbacks.append(lambda e: seen.append("change@5"))
+            env.timeout(9).callbacks.append(lambda e: seen.append("change@9"))
+        env.timeout(5).callbacks.append(lambda e: seen.append("other@5"))
+        env.timeout(9).callbacks.append(lambda e: seen.append("other@9"))
+        if reserve:
+            def at5(e):
+                seen.append("change@5")
+                heap.push_keyed(env, k9, heap.Wake(None, lambda e: seen.append("change@9")))
+            env.timeout(2).callbacks.append(lambda e: heap.push_keyed(env, k5, heap.Wake(None, at5)))
+        env.run()
+        return [s for s in seen]
+
+    assert run(True) == run(False) == ["change@5", "other@5", "change@9", "other@9"]
+
+
 def test_step_reads_ok_and_callbacks_only():
     """A Wake has no ``_defused``: SimPy's step must only need ``callbacks`` and ``_ok``."""
     env = simpy.Environment()
