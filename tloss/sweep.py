@@ -592,12 +592,13 @@ def prepare(plan: Plan, out_dir: str, *, resume: bool, warn=None) -> Prepared:
             raise InputError(f"the sweep configuration changed since {out_dir} was started "
                              f"({config_changes(old, plan)}; config {str(old.get('config_hash', '?'))[:19]} "
                              f"!= {plan.config_hash[:19]}); refusing to resume")
-        if warn and old.get("model_code_hash") not in (None, fingerprint("code")):
-            warn(f"the emulator's code changed since {out_dir} was started: runs done before and "
-                 "after this resume may differ")
     entries = read_journal(jpath, repair=True)
     known = {r["run_id"] for r in plan.runs}
     done = {e["run_id"] for e in entries if e.get("status") == "ok" and e["run_id"] in known}
+    if existing and done and warn and old.get("model_code_hash") not in (None, fingerprint("code")):
+        # (a directory with no run done yet has nothing that could differ: no warning)
+        warn(f"the emulator's code changed since {out_dir} was started: runs done before and "
+             "after this resume may differ")
     todo = [r for r in plan.runs if r["run_id"] not in done]
     manifest = {
         "format": FORMAT, "config_hash": plan.config_hash, "sweep": plan.spec.params(),

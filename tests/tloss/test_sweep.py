@@ -183,6 +183,18 @@ def test_code_change_warns_on_resume(tmp_path, monkeypatch):
     assert out.ran == 0 and len(msgs) == 1 and "code changed" in msgs[0]
 
 
+def test_no_code_change_warning_where_no_run_was_done(tmp_path, monkeypatch):
+    """A directory whose manifest was written but which holds no finished run (an atlas's later cells)
+    has nothing that could differ: a resume after a code change runs it without the warning."""
+    p = plan(grid="0,10")
+    sweep.write_manifest(sweep.prepare(p, str(tmp_path), resume=False))
+    real = sweep.fingerprint
+    monkeypatch.setattr(sweep, "fingerprint", lambda kind: "sha256:new" if kind == "code" else real(kind))
+    msgs = []
+    out = sweep.run_sweep(p, str(tmp_path), executor="serial", resume=True, runner=RUNNER, warn=msgs.append)
+    assert out.ran == len(p.runs) and msgs == []
+
+
 def test_two_sweeps_never_share_a_directory(tmp_path):
     fd = sweep._lock(str(tmp_path))
     try:
