@@ -336,7 +336,7 @@ class Engine:
                 # every run is in (a failed run reaches the engine as a failed future, and the journal)
                 import dask
 
-                with dask.config.set(LEAN_WORKER_CONFIG):
+                with dask.config.set(LOCAL_CLUSTER_CONFIG):
                     self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True,
                                                  dashboard_address=None, silence_logs=logging.CRITICAL)
                 self._client = Client(self._cluster)
@@ -380,17 +380,21 @@ class Engine:
                 f.cancel()
 
 
-LEAN_WORKER_CONFIG = {
+LOCAL_CLUSTER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.scheduler.worker-ttl": "60s",
 }
-"""The Dask settings of the local cluster's workers (a ``--scheduler`` cluster keeps its own): no
+"""The Dask settings of the local cluster (a ``--scheduler`` cluster keeps its own).  Its workers: no
 statistical profiler (it samples the running batch's stack every 10 ms) and the event loop's tick,
 system and memory monitors woken less often (each wake takes the GIL from the run).  A batch of 16
 hover-disturbed runs in one worker, measured beside the same runs in the plain process: 12 % more CPU a
-run with Dask's defaults, none with these (benchmarks/RESULTS.md, the atlas part)."""
+run with Dask's defaults, none with these (benchmarks/RESULTS.md, the atlas part).  Its scheduler: a
+worker that sends no heartbeat for 60 s (frozen: stopped, swapped out) is removed and its batch given to
+another, instead of after Dask's 5 minutes (a worker's heartbeats go on from its event-loop thread while
+a batch runs; the journal takes each run once whichever worker finishes it)."""
 
 
 def batch_size(n_todo: int, workers: int, executor: str) -> int:

@@ -126,13 +126,16 @@ def _dask_bin() -> str:
     return str(Path(sys.executable).with_name("dask"))
 
 
-@pytest.fixture
-def dask_cluster(tmp_path):
-    """A `dask scheduler` and two `dask worker` processes (no nanny: a killed worker stays dead)."""
+def _start_cluster(tmp_path, worker_ttl: str | None = None):
+    """A `dask scheduler` and two `dask worker` processes (no nanny: a killed worker stays dead); with
+    `worker_ttl`, the scheduler's (DASK_DISTRIBUTED__SCHEDULER__WORKER_TTL)."""
     sfile = tmp_path / "scheduler.json"
     logs = open(tmp_path / "dask.log", "wb")
+    senv = _env()
+    if worker_ttl:
+        senv["DASK_DISTRIBUTED__SCHEDULER__WORKER_TTL"] = worker_ttl
     procs = [subprocess.Popen([_dask_bin(), "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                               "--scheduler-file", str(sfile)], env=_env(), stdout=logs, stderr=logs)]
+                               "--scheduler-file", str(sfile)], env=senv, stdout=logs, stderr=logs)]
     try:
         deadline = time.monotonic() + 60
         while not sfile.exists() or not sfile.read_text().strip():
@@ -151,6 +154,10 @@ def dask_cluster(tmp_path):
     finally:
         for p in reversed(procs):
             if p.poll() is None:
+                try:
+                    os.kill(p.pid, signal.SIGCONT)        # a frozen worker must take the SIGTERM
+                except ProcessLookupError:
+                    pass
                 p.terminate()
         for p in procs:
             try:
@@ -158,6 +165,16 @@ def dask_cluster(tmp_path):
             except subprocess.TimeoutExpired:
                 p.kill()
         logs.close()
+
+
+@pytest.fixture
+def dask_cluster(tmp_path):
+    yield from _start_cluster(tmp_path)
+
+
+@pytest.fixture
+def dask_cluster_short_ttl(tmp_path):
+    yield from _start_cluster(tmp_path, worker_ttl="3s")
 
 
 def _atlas_cmd(out, address, runner, *extra):
@@ -187,12 +204,10 @@ def test_atlas_on_a_real_dask_scheduler_matches_the_serial_one(dask_cluster, tmp
         json.loads((tmp_path / "s" / "summary.json").read_text())
 
 
-@pytest.mark.slow
-def test_a_worker_killed_in_the_middle_loses_no_run_and_duplicates_none(dask_cluster, tmp_path):
-    """kill -9 of one of the two workers once the journals hold some entries: the study finishes on
-    the other, with every planned run in the results exactly once and ok, and one ok journal entry
+def _stop_a_worker_in_the_middle(address, workers, tmp_path, sig):
+    """Send `sig` to one of the two workers once the journals hold some entries; the study must finish
+    on the other with every planned run in the results exactly once and ok, and one ok journal entry
     per run."""
-    address, workers = dask_cluster
     out = tmp_path / "a"
     args = ["--revisions", "LM131R1,LUMINARY131", "--scenarios", "fake-p66,fake-hover", "--max-tloss", "50",
             "--step", "5", "--phases", "4", "--batch", "4"]            # 2 x 2 x 11 x 4 = 176 runs, 30 ms each
@@ -208,11 +223,11 @@ def test_a_worker_killed_in_the_middle_loses_no_run_and_duplicates_none(dask_clu
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline, "the study did not start"
         time.sleep(0.05)
-    os.kill(workers[0].pid, signal.SIGKILL)
-    killed_at = entries()
+    os.kill(workers[0].pid, sig)
+    stopped_at = entries()
     stdout, stderr = proc.communicate(timeout=300)
     assert proc.returncode == 0, stderr
-    assert killed_at < 176
+    assert stopped_at < 176
     import pyarrow.parquet as pq
 
     rows = pq.read_table(out / "atlas.parquet").to_pylist()
@@ -225,3 +240,33 @@ def test_a_worker_killed_in_the_middle_loses_no_run_and_duplicates_none(dask_clu
           if json.loads(x)["status"] == "ok"]
     assert sorted(ok) == planned
     assert json.loads((out / "atlas.json").read_text())["status"] == "complete"
+
+
+@pytest.mark.slow
+def test_a_worker_killed_in_the_middle_loses_no_run_and_duplicates_none(dask_cluster, tmp_path):
+    """kill -9 of one of the two workers in the middle of the study."""
+    address, workers = dask_cluster
+    _stop_a_worker_in_the_middle(address, workers, tmp_path, signal.SIGKILL)
+
+
+@pytest.mark.slow
+def test_a_frozen_worker_loses_no_run_and_duplicates_none(dask_cluster_short_ttl, tmp_path):
+    """SIGSTOP of one of the two workers (frozen: its connection open, no heartbeat, its batch never
+    finishing): the scheduler drops it after its worker TTL (3 s here; the local cluster's is 60 s,
+    tloss.sweep.LOCAL_CLUSTER_CONFIG) and its batch runs on the other worker, every run exactly once."""
+    address, workers = dask_cluster_short_ttl
+    _stop_a_worker_in_the_middle(address, workers, tmp_path, signal.SIGSTOP)
+
+
+def _worker_settings():
+    import dask
+    return (dask.config.get("distributed.worker.profile.enabled"), dask.config.get("distributed.admin.tick.interval"))
+
+
+@pytest.mark.slow
+def test_the_local_cluster_runs_with_its_own_settings():
+    """The local cluster's scheduler drops a worker silent for 60 s (Dask's default is 5 minutes) and its
+    worker runs without the statistical profiler: the settings reach the processes, not only this one."""
+    with sweep.Engine("dask", 1) as e:
+        assert e._cluster.scheduler.worker_ttl == 60
+        assert list(e._client.run(_worker_settings).values()) == [(False, "1s")]
