@@ -8,8 +8,8 @@ scheduler with ``scheduler``, or the process pool / serial executor), so the wor
 across cells.  Default coverage: every revision, the scenarios of ``DEFAULT_SCENARIOS`` that exist
 (a missing one is skipped with a note; one named explicitly must exist), TLOSS 0 to 60 % in steps
 of 0.25 %, 8 onset phases over the first whole 2-s guidance cycle, 2 s to 4 s (``tloss.sweep``
-Phases): 5 x 4 x 241 x 8 =
-38,560 runs when all four scenarios exist.
+Phases): 6 x 4 x 241 x 8 =
+46,272 runs with the six revisions and four scenarios of this tree.
 
 Files in the output directory:
 
@@ -24,6 +24,11 @@ Files in the output directory:
   level at which some phase / every phase shows an omission, a 01466, a restart, lock-out);
   ``summary.json`` keeps full precision;
 - ``atlas.png`` / ``atlas.svg``: those thresholds, one row per cell.
+
+A cell's own files are written as soon as its last run is in (not only when the whole atlas ends), and
+until the atlas is finished ``summary.txt`` holds the cells complete so far under a first line that says
+``PARTIAL`` (``summary.json``, ``atlas.parquet`` and the plot come with the whole atlas).  A resume
+first (re)writes the files of the cells already complete.
 
 Resuming (``resume=True``, `--resume`): the same parameters give the same configuration hash (a
 different one is refused, naming what changed); every cell's journal says which runs are done, and
@@ -256,6 +261,20 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, prog
         bs = batch or sweep.batch_size(todo, workers, executor)
         if announce:
             announce(todo, done, workers)
+        ok_ids = [set(p.done) for p in preps]
+        finished: dict[int, tuple] = {}        # cell index -> (sweep outcome, summary entry), this process
+
+        def cell_done(i: int) -> None:
+            # every run of cell i is in: its tables now (not only when the whole atlas ends), and the
+            # summary of the cells finished so far
+            finished[i] = _finish_cell(plan.cells[i], out_dir, preps[i], wall=time.perf_counter() - t0,
+                                       executor=executor, workers=workers)
+            if len(finished) < len(plan.cells):
+                _write_partial_summary(out_dir, plan, finished)
+
+        for i, c in enumerate(plan.cells):      # complete before this process (a resume): tabulated first
+            if len(ok_ids[i]) == len(c.plan.runs):
+                cell_done(i)
         if progress:
             progress.start(plan.runs, done)
         files = []
@@ -282,6 +301,9 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, prog
                         if e["status"] != "ok" and str(e.get("error", "")).startswith("worker failure"):
                             lost.append((e["run_id"], cell))
                     failed += sum(1 for e in got if e["status"] != "ok")
+                    ok_ids[cell].update(e["run_id"] for e in got if e["status"] == "ok")
+                    if cell not in finished and len(ok_ids[cell]) == len(plan.cells[cell].plan.runs):
+                        cell_done(cell)
                     if progress:
                         progress.advance(sum(1 for e in got if e["status"] == "ok"))
                 pending = lost
@@ -296,27 +318,47 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, prog
     if interrupted:
         return AtlasOutcome(out_dir, plan, [], ran, done, failed, wall, interrupted=True)
     return _finish(plan, out_dir, preps, manifest, ran=ran, skipped=done, wall=wall, executor=executor,
-                   workers=workers)
+                   workers=workers, finished=finished)
 
 
-def _finish(plan, out_dir, preps, manifest, *, ran, skipped, wall, executor, workers) -> AtlasOutcome:
+def _finish_cell(c, out_dir, p, *, wall, executor, workers) -> tuple:
+    """Write cell `c`'s sweep files (results, regime table and plot, its manifest) from its journal
+    entries; (the sweep outcome, the cell's summary entry)."""
     from .regime import render
 
+    d = os.path.join(out_dir, c.dir)
+    mine = {r["run_id"] for r in p.todo}
+    ran_here = sum(1 for e in p.entries if e["run_id"] in mine)
+    res = sweep.finish(c.plan, d, p.entries, p.manifest, ran=ran_here, skipped=len(p.done), wall=wall,
+                       executor=executor, jobs=workers)
+    title = f"regime table: {c.scenario} / {c.revision}, {len(c.plan.runs)} runs, config {c.plan.config_hash[:19]}"
+    write_text(os.path.join(d, "regime.txt"), render(res.regime, title=title))
+    n_ok = sum(1 for r in res.rows if r["status"] == "ok")
+    entry = {"revision": c.revision, "scenario": c.scenario, "dir": c.dir, "runs": len(res.rows),
+             "ok": n_ok, "failed": len(res.rows) - n_ok, "pooled": res.regime["thresholds"]["pooled"],
+             "thresholds": {k: v for k, v in res.regime["thresholds"].items() if k != "pooled"}}
+    return res, entry
+
+
+def _write_partial_summary(out_dir: str, plan: AtlasPlan, finished: dict) -> None:
+    """summary.txt while the atlas is not finished: the cells whose runs are all in, said to be partial
+    (summary.json, the plot and atlas.parquet come only with the whole atlas)."""
+    done = [finished[i][1] for i in sorted(finished)]
+    head = (f"PARTIAL: {len(done)} of {len(plan.cells)} cells complete; the atlas is not finished "
+            "(running, or interrupted: finish it with --resume)\n")
+    write_text(os.path.join(out_dir, "summary.txt"), head + summary_table(done, plan))
+
+
+def _finish(plan, out_dir, preps, manifest, *, ran, skipped, wall, executor, workers,
+            finished=None) -> AtlasOutcome:
+    finished = finished or {}
     all_rows, summary, regimes = [], [], {}
-    for c, p in zip(plan.cells, preps):
-        d = os.path.join(out_dir, c.dir)
-        mine = {r["run_id"] for r in p.todo}
-        ran_here = sum(1 for e in p.entries if e["run_id"] in mine)
-        res = sweep.finish(c.plan, d, p.entries, p.manifest, ran=ran_here, skipped=len(p.done), wall=wall,
-                           executor=executor, jobs=workers)
-        title = f"regime table: {c.scenario} / {c.revision}, {len(c.plan.runs)} runs, config {c.plan.config_hash[:19]}"
-        write_text(os.path.join(d, "regime.txt"), render(res.regime, title=title))
+    for i, (c, p) in enumerate(zip(plan.cells, preps)):
+        res, entry = finished[i] if i in finished else _finish_cell(c, out_dir, p, wall=wall, executor=executor,
+                                                                    workers=workers)
         all_rows += res.rows
         regimes[c.dir] = res.regime
-        n_ok = sum(1 for r in res.rows if r["status"] == "ok")
-        summary.append({"revision": c.revision, "scenario": c.scenario, "dir": c.dir, "runs": len(res.rows),
-                        "ok": n_ok, "failed": len(res.rows) - n_ok, "pooled": res.regime["thresholds"]["pooled"],
-                        "thresholds": {k: v for k, v in res.regime["thresholds"].items() if k != "pooled"}})
+        summary.append(entry)
     results.write_parquet(os.path.join(out_dir, "atlas.parquet"), all_rows)
     write_text(os.path.join(out_dir, "summary.json"), json.dumps(summary, indent=1, sort_keys=True) + "\n")
     write_text(os.path.join(out_dir, "summary.txt"), summary_table(summary, plan))

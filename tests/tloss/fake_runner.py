@@ -171,3 +171,20 @@ def nan_run(config, trace=None):
     s = run(config, trace)
     s["p66"]["lateness_s"]["mean"] = float("nan")
     return s
+
+
+def first_cell_tabulated_run(config, trace=None):
+    """run(), which for LUMINARY131's runs checks that LM131R1's cell (the atlas's first, all of whose runs
+    came before) already has its tables: the atlas writes a cell's files as soon as its runs are in
+    (the atlas directory in $FAKE_ATLAS_OUT)."""
+    import os
+
+    if config["program"] == "LUMINARY131":
+        first = os.path.join(os.environ["FAKE_ATLAS_OUT"], "LM131R1", config["scenario"])
+        for f in ("regime.txt", "regime.json", "results.parquet"):
+            if not os.path.exists(os.path.join(first, f)):
+                raise RuntimeError(f"{f} of the LM131R1 cell not written yet")
+        summary = open(os.path.join(os.environ["FAKE_ATLAS_OUT"], "summary.txt"), encoding="utf-8").read()
+        if not summary.startswith("PARTIAL: ") or "LM131R1" not in summary or "LUMINARY131  " in summary:
+            raise RuntimeError("summary.txt does not hold the partial summary of LM131R1's cell")
+    return run(config, trace)

@@ -114,6 +114,48 @@ def test_small_atlas_with_the_stand_in_runner(tmp_path, capsys):
     assert "already holds an atlas" in capsys.readouterr().err
 
 
+def test_a_cell_is_tabulated_as_soon_as_its_runs_are_in(tmp_path, monkeypatch, capsys):
+    """One scenario, two revisions, run serially: every LUMINARY131 run checks that LM131R1's cell already
+    has its regime table and results and that summary.txt is the partial summary of that cell alone;
+    at the end summary.txt is the whole atlas's (no PARTIAL line)."""
+    out = tmp_path / "a"
+    monkeypatch.setenv("FAKE_ATLAS_OUT", str(out))
+    argv = ["study", "atlas", "--revisions", "LM131R1,LUMINARY131", "--scenarios", "fake-p66", "--max-tloss", "40",
+            "--step", "20", "--phases", "2", "--executor", "serial", "--out", str(out),
+            "--runner", "fake_runner:first_cell_tabulated_run"]
+    assert main(argv) == 0, capsys.readouterr().err
+    summary = json.loads((out / "summary.json").read_text())
+    assert [(s["revision"], s["ok"], s["failed"]) for s in summary] == [("LM131R1", 6, 0), ("LUMINARY131", 6, 0)]
+    assert not (out / "summary.txt").read_text().startswith("PARTIAL")
+
+
+def test_an_interrupted_atlas_keeps_the_tables_of_its_complete_cells(tmp_path, monkeypatch, capsys):
+    """KeyboardInterrupt at the first LUMINARY131 run: LM131R1's cell has its tables, summary.txt says
+    PARTIAL (1 of 2 cells), there is no summary.json; --resume finishes the atlas."""
+    import fake_runner
+
+    out = tmp_path / "a"
+
+    def interrupting(config, trace=None):
+        if config["program"] == "LUMINARY131":
+            raise KeyboardInterrupt
+        return fake_runner.run(config, trace)
+
+    monkeypatch.setattr(fake_runner, "interrupting_run", interrupting, raising=False)
+    argv = ["study", "atlas", "--revisions", "LM131R1,LUMINARY131", "--scenarios", "fake-p66", "--max-tloss", "40",
+            "--step", "20", "--phases", "2", "--executor", "serial", "--out", str(out)]
+    assert main(argv + ["--runner", "fake_runner:interrupting_run"]) == 130
+    assert "the complete cells' thresholds: " in capsys.readouterr().err
+    assert (out / "LM131R1" / "fake-p66" / "regime.txt").exists()
+    assert not (out / "LUMINARY131" / "fake-p66" / "regime.txt").exists()
+    text = (out / "summary.txt").read_text()
+    assert text.startswith("PARTIAL: 1 of 2 cells complete") and "LM131R1" in text
+    assert not (out / "summary.json").exists()
+    assert main(argv + ["--resume", "--runner", FAKE]) == 0
+    assert not (out / "summary.txt").read_text().startswith("PARTIAL")
+    assert len(json.loads((out / "summary.json").read_text())) == 2
+
+
 # --- a real `dask scheduler` and `dask worker` processes ----------------------------------------
 
 def _env():

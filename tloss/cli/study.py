@@ -95,8 +95,10 @@ def cmd_study_atlas(args) -> int:
                           announce=announce,
                           warn=lambda m: print(f"tloss study atlas: warning: {m}", file=sys.stderr))
     if res.interrupted:
+        partial = os.path.join(out, "summary.txt")
+        where = f" (the complete cells' thresholds: {partial})" if os.path.exists(partial) else ""
         print(f"tloss study atlas: interrupted after {res.skipped + res.ran} of {plan.runs} runs; "
-              f"finish it with --resume --out {out}", file=sys.stderr)
+              f"finish it with --resume --out {out}{where}", file=sys.stderr)
         return 130
     if args.json:
         _out(_dump({"config_hash": plan.config_hash, "cells": res.summary}) + "\n")
