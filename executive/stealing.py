@@ -262,6 +262,12 @@ class Profile:
         first = bisect.bisect_right(self._starts, t0) - 1
         i = bisect.bisect_left(self._pend, x, first if first > 0 else 0)
         ta = self._starts[i]
+        c0, c1, c2, M = self._coef[i]
+        if not c2:
+            # a constant segment (a counter train has only these): P(ta + d) = (c0 + c1 d) // M, so the
+            # first d with P >= x is ceil((x M - c0) / c1), exactly (c1 = 4 L D (D - p) > 0)
+            t = ta - ((c0 - x * M) // c1)
+            return t if t > t0 else t0
         # solve a + (1 - fa) d - k d^2 = x for d in [0, L], k = (fb - fa) / (2 L), in the
         # cancellation-free form d = 2 (x - a) / (c1 + sqrt(c1^2 - 4 k (x - a))): a close guess, which
         # _first_at_least makes exact
