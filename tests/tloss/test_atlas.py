@@ -156,6 +156,43 @@ def test_an_interrupted_atlas_keeps_the_tables_of_its_complete_cells(tmp_path, m
     assert len(json.loads((out / "summary.json").read_text())) == 2
 
 
+@pytest.mark.slow
+def test_sigterm_stops_an_atlas_as_ctrl_c_does_and_resume_finishes_it(tmp_path):
+    """`kill -TERM` of a running atlas (its own local Dask cluster): exit 130 with the interrupt message
+    naming --resume, no worker process left, the journals whole; --resume runs the rest, every run once."""
+    out = tmp_path / "a"
+    args = ["study", "atlas", "--revisions", "LM131R1,LUMINARY131", "--scenarios", "fake-p66,fake-hover",
+            "--max-tloss", "50", "--step", "5", "--phases", "4", "--batch", "4", "--jobs", "1", "--out", str(out)]
+    proc = subprocess.Popen([sys.executable, "-m", "tloss.cli", *args, "--runner", "fake_runner:slow_run"],
+                            env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    journals = [out / r / s / "journal.jsonl" for r in ("LM131R1", "LUMINARY131") for s in ("fake-p66", "fake-hover")]
+    deadline = time.monotonic() + 120
+    while sum(j.read_text().count("\n") for j in journals if j.exists()) < 8:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the study did not start"
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGTERM)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert "interrupted after" in stderr and "--resume" in stderr
+    deadline = time.monotonic() + 20
+    while True:                                              # its workers end with it (a few seconds)
+        left = subprocess.run(["pgrep", "-a", "-s", str(proc.pid)], capture_output=True, text=True).stdout
+        if not left or time.monotonic() > deadline:
+            break
+        time.sleep(0.2)
+    assert left == "", f"processes of the stopped study still running: {left}"
+    done = [json.loads(x)["run_id"] for j in journals if j.exists() for x in j.read_text().splitlines()]
+    assert 8 <= len(done) < 176 and len(set(done)) == len(done)
+    r = subprocess.run([sys.executable, "-m", "tloss.cli", *args, "--resume", "--runner", FAKE], env=_env(),
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    ok = [json.loads(x)["run_id"] for j in journals for x in j.read_text().splitlines()
+          if json.loads(x)["status"] == "ok"]
+    assert len(ok) == len(set(ok)) == 176
+
+
 # --- a real `dask scheduler` and `dask worker` processes ----------------------------------------
 
 def _env():

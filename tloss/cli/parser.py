@@ -41,7 +41,31 @@ def build_parser() -> Parser:
     return p
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread as an interrupt: a sweep or study stopped by `kill`, `timeout`
+    or a batch system ends as one stopped by Ctrl-C (journal closed, workers shut down, `--resume`
+    named), not mid-write."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
 def main(argv=None) -> int:
+    import signal
+    import threading
+
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        return _main(argv)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv=None) -> int:
     debug = bool(os.environ.get("TLOSS_DEBUG"))
     try:
         args = build_parser().parse_args(argv)
