@@ -9,7 +9,8 @@ import sys
 
 from ..errors import InputError
 
-__all__ = ['UsageError', 'Parser', 'Formatter', 'MAX_SECONDS', 'add_set_option', 'add_phase_option', 'tloss_words']
+__all__ = ['UsageError', 'Parser', 'Formatter', 'MAX_SECONDS', 'add_set_option', 'add_phase_option', 'tloss_words',
+           'previous_parameters']
 
 
 class UsageError(Exception):
@@ -30,6 +31,20 @@ def _version() -> str:
         return version("lgc-tloss")
     except PackageNotFoundError:  # pragma: no cover
         return "unknown"
+
+
+def previous_parameters(args, filename: str, key: str):
+    """With --resume and --out DIR: the parameters ``key`` of the study whose manifest ``filename`` is in
+    DIR (a dict), so that a resume given only --out finishes DIR's study; None otherwise or when the file
+    cannot be read (the study's own resume then reports it)."""
+    if not (args.resume and args.out and os.path.exists(os.path.join(args.out, filename))):
+        return None
+    try:
+        with open(os.path.join(args.out, filename), encoding="utf-8") as f:
+            prev = json.load(f).get(key)
+    except (OSError, ValueError, AttributeError):
+        return None
+    return prev if isinstance(prev, dict) else None
 
 
 def _runner():

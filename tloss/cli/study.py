@@ -2,12 +2,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 
 from ..errors import InputError
-from .common import Formatter, Parser, _dump, _int, _out, _pos_int, _sets, add_set_option
+from .common import Formatter, Parser, _dump, _int, _out, _pos_int, _sets, add_set_option, previous_parameters
 
 __all__ = ['ATLAS_DEFAULTS', 'cmd_study_atlas', 'cmd_study', 'cmd_study_apollo11']
 
@@ -40,14 +39,8 @@ def _atlas_defaults(args) -> None:
 
     from ..atlas import ATLAS
 
-    prev = None
-    if args.resume and args.out and os.path.exists(os.path.join(args.out, ATLAS)):
-        try:
-            with open(os.path.join(args.out, ATLAS), encoding="utf-8") as f:
-                prev = json.load(f).get("atlas")
-        except (OSError, ValueError, AttributeError):
-            prev = None
-    if isinstance(prev, dict):
+    prev = previous_parameters(args, ATLAS, "atlas")
+    if prev is not None:
         for key, name in (("revisions", "revisions"), ("scenarios", "scenarios")):
             if getattr(args, name) is None and isinstance(prev.get(key), list):
                 setattr(args, name, prev[key])

@@ -1,12 +1,11 @@
 """`tloss sweep`: a TLOSS sweep and its regime table."""
 from __future__ import annotations
 
-import json
 import os
 import sys
 
 from ..errors import InputError
-from .common import Formatter, _check_dir, _dump, _int, _out, _pos_int, _scenario_args, _scenario_tloss, _sets, add_phase_option, add_set_option, tloss_words
+from .common import Formatter, _check_dir, _dump, _int, _out, _pos_int, _scenario_args, _scenario_tloss, _sets, add_phase_option, add_set_option, tloss_words, previous_parameters
 
 __all__ = ['SWEEP_DEFAULTS', 'cmd_sweep']
 
@@ -21,14 +20,8 @@ def _sweep_defaults(args) -> None:
     DIR, the configuration hash differs and the resume is refused."""
     from ..sweep import MANIFEST
 
-    prev = None
-    if args.resume and args.out and os.path.exists(os.path.join(args.out, MANIFEST)):
-        try:
-            with open(os.path.join(args.out, MANIFEST), encoding="utf-8") as f:
-                prev = json.load(f).get("sweep")
-        except (OSError, ValueError, AttributeError):
-            prev = None  # run_sweep reports the unreadable manifest
-    if isinstance(prev, dict):
+    prev = previous_parameters(args, MANIFEST, "sweep")      # (run_sweep reports an unreadable manifest)
+    if prev is not None:
         if args.scenario is None:
             args.scenario = prev.get("scenario")
         if args.program is None:
