@@ -336,9 +336,11 @@ class Engine:
                 # every run is in (a failed run reaches the engine as a failed future, and the journal)
                 import dask
 
+                # dashboard_address ":0": the scheduler's HTTP server on a free port (given None, Dask
+                # still binds 8787 and warns "Port 8787 is already in use" when another study holds it)
                 with dask.config.set(LOCAL_CLUSTER_CONFIG):
                     self._cluster = LocalCluster(n_workers=self.jobs, threads_per_worker=1, processes=True,
-                                                 dashboard_address=None, silence_logs=logging.CRITICAL)
+                                                 dashboard_address=":0", silence_logs=logging.CRITICAL)
                 self._client = Client(self._cluster)
             self._pool = self._client.get_executor(pure=False)
         return self

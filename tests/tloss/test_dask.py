@@ -15,7 +15,7 @@ def test_dask_local_cluster_two_workers(tmp_path):
     spec = sweep.Spec(grid=parse_grid("0:60:10"), seeds=2)
     p = sweep.make_plan(spec, build_config=fake_runner.build_config)
     sweep.run_sweep(p, str(tmp_path / "serial"), executor="serial", runner="fake_runner:run")
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                       silence_logs=logging.ERROR) as cluster:
         with Client(cluster) as c:
             assert len(c.scheduler_info()["workers"]) == 2
