@@ -137,7 +137,8 @@ def _add_study_atlas(study_subparsers) -> None:
         description="The TLOSS atlas: every program revision, the scenarios hover-lr-bypassed, hover-lr-on,\n"
                     "hover-disturbed and apollo13-p66 (those in this tree; a missing default one is skipped\n"
                     "with a note), TLOSS 0 to 60 % in 0.25 % steps at 8 onset phases over the 2-s cycle:\n"
-                    "about 40,000 runs on Dask (a local cluster of --jobs workers, or --scheduler ADDRESS),\n"
+                    "46,272 runs with the 6 revisions of this tree, on Dask (a local cluster of --jobs workers,\n"
+                    "or --scheduler ADDRESS), about 3 hours on two cores (docs/atlas.md),\n"
                     "resumable.  Writes atlas.parquet (every run), summary.txt/.json and atlas.png, and per\n"
                     "revision and scenario a sweep directory REVISION/SCENARIO/ with results.parquet,\n"
                     "regime.txt, regime.json and regime.png; prints the summary table.",
@@ -146,7 +147,7 @@ def _add_study_atlas(study_subparsers) -> None:
                "--phases 2 --set scenario.duration_s=20 --out a1\n"
                "  tloss study atlas --out a1 --resume            (finish an interrupted atlas)\n\n"
                "The whole atlas on a running Dask cluster: tloss study atlas --scheduler tcp://HOST:8786 --out atlas\n"
-               "(HOST the scheduler's address; about 40,000 runs, hours on two cores).")
+               "(HOST the scheduler's address).  Ctrl-C or SIGTERM stops it cleanly; --resume goes on.")
     a.add_argument("--revisions", metavar="LIST", type=_names,
                    help="comma list of program revisions (default: every one, see `tloss programs`)")
     a.add_argument("--scenarios", metavar="LIST", type=_names,
