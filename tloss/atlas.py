@@ -21,8 +21,8 @@ Files in the output directory:
   ``results.parquet``, ``results.csv``, ``regime.json``, ``regime.txt``, ``regime.png``/``.svg``);
 - ``atlas.parquet``: every run of every cell, one row each (tloss.results schema, with ``onset_s``);
 - ``summary.txt`` / ``summary.json``: per cell the pooled thresholds (``tloss.regime``: the lowest
-  level at which some phase / every phase shows an omission, a 01466, a restart, lock-out);
-  ``summary.json`` keeps full precision;
+  level at which some phase / every phase shows an omission, a 01466, a restart, lock-out) and the first
+  level of every alarm code raised (``first_alarms``); ``summary.json`` keeps full precision;
 - ``atlas.png`` / ``atlas.svg``: those thresholds, one row per cell.
 
 A cell's own files are written as soon as its last run is in (not only when the whole atlas ends), and
@@ -52,7 +52,7 @@ from .atomic import write_text
 from .errors import InputError
 from .grid import fmt, parse_grid
 
-__all__ = ["DEFAULT_SCENARIOS", "AtlasSpec", "plan_atlas", "run_atlas", "summary_table"]
+__all__ = ["DEFAULT_SCENARIOS", "AtlasSpec", "plan_atlas", "run_atlas", "summary_table", "first_alarms"]
 
 FORMAT = "lgc-tloss-atlas/1"
 ATLAS = "atlas.json"
@@ -336,8 +336,30 @@ def _finish_cell(c, out_dir, p, *, wall, executor, workers) -> tuple:
     n_ok = sum(1 for r in res.rows if r["status"] == "ok")
     entry = {"revision": c.revision, "scenario": c.scenario, "dir": c.dir, "runs": len(res.rows),
              "ok": n_ok, "failed": len(res.rows) - n_ok, "pooled": res.regime["thresholds"]["pooled"],
-             "thresholds": {k: v for k, v in res.regime["thresholds"].items() if k != "pooled"}}
+             "thresholds": {k: v for k, v in res.regime["thresholds"].items() if k != "pooled"},
+             "first_alarms": first_alarms(res.rows)}
     return res, entry
+
+
+def first_alarms(rows: list[dict]) -> dict:
+    """Per alarm code raised in some successful run, the lowest TLOSS % at which some run raised it and at
+    which every run of a level did: {code: {"any": %, "all": % or None}}, from the rows' ``alarms``.  It
+    says which alarm each kind of overload begins with (a restart column alone mixes a 31201, a 31210
+    and the DAP's 32000)."""
+    levels: dict[float, list[set]] = {}
+    for r in rows:
+        if r.get("status") != "ok":
+            continue
+        codes = set(str(r.get("alarms") or "").split())
+        levels.setdefault(float(r["tloss_percent"]), []).append(codes)
+    out: dict[str, dict] = {}
+    for t in sorted(levels):
+        runs = levels[t]
+        for code in set().union(*runs):
+            d = out.setdefault(code, {"any": t, "all": None})
+            if d["all"] is None and all(code in c for c in runs):
+                d["all"] = t
+    return dict(sorted(out.items(), key=lambda kv: (kv[1]["any"], kv[0])))
 
 
 def _write_partial_summary(out_dir: str, plan: AtlasPlan, finished: dict) -> None:
@@ -407,6 +429,14 @@ def summary_table(summary: list[dict], plan: AtlasPlan | None = None) -> str:
     lines.append("each cell: the lowest TLOSS % at which some onset phase / every onset phase shows it")
     lines.append("(pooled over the phases and seeds of a level; '-': not reached in the grid);")
     lines.append("lock-out: every lateness test of the run was an omission; restart: a software restart")
+    if any(s.get("first_alarms") for s in summary):
+        lines.append("")
+        lines.append("first alarms: each code raised, from the lowest TLOSS % at which some run raises it")
+        lines.append("(some phase / every phase, %)")
+        for s in summary:
+            fa = s.get("first_alarms") or {}
+            text = ", ".join(f"{code} {_band(b)}" for code, b in fa.items()) or "none"
+            lines.append(f"  {s['revision']:<{w_r}}  {s['scenario']:<{w_s}}  {text}")
     return "\n".join(lines) + "\n"
 
 

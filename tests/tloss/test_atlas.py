@@ -88,8 +88,10 @@ def test_small_atlas_with_the_stand_in_runner(tmp_path, capsys):
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert "LUMINARY131  fake-hover       6      0          20/20          20/20            -/-          40/40" in text
+    assert "  LUMINARY131  fake-hover       01466 20/20" in text        # first alarms: 01466 only (31202 from 50 %)
     summary = json.load(open(os.path.join(out, "summary.json")))
     assert len(summary) == 4
+    assert all(s["first_alarms"] == {"01466": {"any": 20.0, "all": 20.0}} for s in summary)
     assert all(s["pooled"] == {"omission": {"any": 20.0, "all": 20.0}, "01466": {"any": 20.0, "all": 20.0},
                                "restart": {"any": None, "all": None}, "lockout": {"any": 40.0, "all": 40.0}}
                for s in summary)
@@ -112,6 +114,21 @@ def test_small_atlas_with_the_stand_in_runner(tmp_path, capsys):
     assert "phases 2 -> 3" in capsys.readouterr().err
     assert main(argv) == 2                                  # not without --resume
     assert "already holds an atlas" in capsys.readouterr().err
+
+
+def test_first_alarms_by_hand():
+    """Level 10: one run of two raises 31210; level 12: both raise 31210, one also 01466; level 14: one
+    01466; a failed run's alarms do not count."""
+    rows = [{"status": "ok", "tloss_percent": "10", "alarms": "31210"},
+            {"status": "ok", "tloss_percent": "10", "alarms": ""},
+            {"status": "failed", "tloss_percent": "10", "alarms": "32000"},
+            {"status": "ok", "tloss_percent": "12", "alarms": "31210 01466 01466"},
+            {"status": "ok", "tloss_percent": "12", "alarms": "31210"},
+            {"status": "ok", "tloss_percent": "14", "alarms": "01466"},
+            {"status": "ok", "tloss_percent": "14", "alarms": None}]
+    assert atlas.first_alarms(rows) == {"31210": {"any": 10.0, "all": 12.0}, "01466": {"any": 12.0, "all": None}}
+    assert list(atlas.first_alarms(rows)) == ["31210", "01466"]          # by the level they begin at
+    assert atlas.first_alarms([]) == {}
 
 
 def test_a_cell_is_tabulated_as_soon_as_its_runs_are_in(tmp_path, monkeypatch, capsys):
