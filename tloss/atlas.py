@@ -25,7 +25,9 @@ Files in the output directory:
   level of every alarm code raised (``first_alarms``); ``summary.json`` keeps full precision;
 - ``atlas.png`` / ``atlas.svg``: those thresholds, one row per cell.
 
-A cell's own files are written as soon as its last run is in (not only when the whole atlas ends), and
+A resumed atlas submits its cells' remaining runs shortest expected time first (``cell_order``: from the
+wall time of the runs already journalled), so that a stop leaves as many whole cells as it can.  A cell's
+own files are written as soon as its last run is in (not only when the whole atlas ends), and
 until the atlas is finished ``summary.txt`` holds the cells complete so far under a first line that says
 ``PARTIAL`` (``summary.json``, ``atlas.parquet`` and the plot come with the whole atlas).  A resume
 first (re)writes the files of the cells already complete.
@@ -52,7 +54,8 @@ from .atomic import write_text
 from .errors import InputError
 from .grid import fmt, parse_grid
 
-__all__ = ["DEFAULT_SCENARIOS", "AtlasSpec", "plan_atlas", "run_atlas", "summary_table", "first_alarms"]
+__all__ = ["DEFAULT_SCENARIOS", "AtlasSpec", "plan_atlas", "run_atlas", "summary_table", "first_alarms",
+           "cell_order"]
 
 FORMAT = "lgc-tloss-atlas/1"
 ATLAS = "atlas.json"
@@ -280,7 +283,7 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, prog
         files = []
         try:
             files = [open(p.journal_path, "a", encoding="utf-8") for p in preps]
-            pending = [(r["run_id"], i) for i, p in enumerate(preps) for r in p.todo]
+            pending = [(r["run_id"], i) for i in cell_order(plan, preps) for r in preps[i].todo]
             for _ in range(1 + WORKER_RETRIES):
                 if not pending:
                     break
@@ -319,6 +322,34 @@ def _run_locked(plan, out_dir, *, executor, jobs, scheduler, resume, batch, prog
         return AtlasOutcome(out_dir, plan, [], ran, done, failed, wall, interrupted=True)
     return _finish(plan, out_dir, preps, manifest, ran=ran, skipped=done, wall=wall, executor=executor,
                    workers=workers, finished=finished)
+
+
+def cell_order(plan: AtlasPlan, preps: list) -> list[int]:
+    """The order in which the cells' remaining runs are submitted: shortest expected remaining time first,
+    so that an atlas stopped part-way has as many whole cells (and tables) as it can.  A cell's expected
+    time is its remaining runs times the mean ``wall_s`` of the runs in its journal, or, with none yet, of
+    the runs of the same scenario in the other cells' journals; cells with no estimate at all keep the
+    plan's order, after the others (a new atlas: the plan's order throughout)."""
+    own: dict[int, float] = {}
+    by_scenario: dict[str, list[float]] = {}
+    for i, (c, p) in enumerate(zip(plan.cells, preps)):
+        walls = [float(e["wall_s"]) for e in p.entries if e.get("status") == "ok" and e.get("wall_s") is not None]
+        if walls:
+            own[i] = sum(walls) / len(walls)
+            by_scenario.setdefault(c.scenario, []).extend(walls)
+    known, unknown = [], []
+    for i, (c, p) in enumerate(zip(plan.cells, preps)):
+        if not p.todo:
+            continue
+        mean = own.get(i)
+        if mean is None and by_scenario.get(c.scenario):
+            ws = by_scenario[c.scenario]
+            mean = sum(ws) / len(ws)
+        if mean is None:
+            unknown.append(i)
+        else:
+            known.append((len(p.todo) * mean, i))
+    return [i for _, i in sorted(known)] + unknown
 
 
 def _finish_cell(c, out_dir, p, *, wall, executor, workers) -> tuple:

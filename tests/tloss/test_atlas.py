@@ -88,7 +88,7 @@ def test_small_atlas_with_the_stand_in_runner(tmp_path, capsys):
     assert main(argv) == 0
     text = capsys.readouterr().out
     assert "LUMINARY131  fake-hover       6      0          20/20          20/20            -/-          40/40" in text
-    assert "  LUMINARY131  fake-hover       01466 20/20" in text        # first alarms: 01466 only (31202 from 50 %)
+    assert "  LUMINARY131  fake-hover  01466 20/20" in text        # first alarms: 01466 only (31202 from 50 %)
     summary = json.load(open(os.path.join(out, "summary.json")))
     assert len(summary) == 4
     assert all(s["first_alarms"] == {"01466": {"any": 20.0, "all": 20.0}} for s in summary)
@@ -114,6 +114,23 @@ def test_small_atlas_with_the_stand_in_runner(tmp_path, capsys):
     assert "phases 2 -> 3" in capsys.readouterr().err
     assert main(argv) == 2                                  # not without --resume
     assert "already holds an atlas" in capsys.readouterr().err
+
+
+def test_cell_order_shortest_expected_remaining_time_first():
+    """Four cells: A (own runs 2 s each, 3 left: 6 s), B (none done, its scenario's runs elsewhere 0.5 s, 4
+    left: 2 s), C (complete: not submitted), D (a scenario never run: no estimate, last).  A fresh atlas
+    (no journal at all) keeps the plan's order."""
+    from types import SimpleNamespace as NS
+
+    def prep(walls, todo):
+        return NS(entries=[{"status": "ok", "wall_s": w} for w in walls], todo=[{"run_id": str(k)} for k in range(todo)])
+
+    cells = [NS(scenario="s1"), NS(scenario="s2"), NS(scenario="s2"), NS(scenario="s3")]
+    plan = NS(cells=cells)
+    preps = [prep([2.0, 2.0], 3), prep([], 4), prep([0.5, 0.5, 0.5], 0), prep([], 5)]
+    assert atlas.cell_order(plan, preps) == [1, 0, 3]
+    fresh = [prep([], 3), prep([], 4), prep([], 2), prep([], 5)]
+    assert atlas.cell_order(plan, fresh) == [0, 1, 2, 3]
 
 
 def test_first_alarms_by_hand():
