@@ -138,7 +138,7 @@ def _add_study_atlas(study_subparsers) -> None:
                     "hover-disturbed and apollo13-p66 (those in this tree; a missing default one is skipped\n"
                     "with a note), TLOSS 0 to 60 % in 0.25 % steps at 8 onset phases over the 2-s cycle:\n"
                     "46,272 runs with the 6 revisions of this tree, on Dask (a local cluster of --jobs workers,\n"
-                    "or --scheduler ADDRESS), about 3 hours on two cores (docs/atlas.md),\n"
+                    "or --scheduler ADDRESS), about 3.4 hours on two cores (docs/atlas.md),\n"
                     "resumable.  Writes atlas.parquet (every run), summary.txt/.json and atlas.png, and per\n"
                     "revision and scenario a sweep directory REVISION/SCENARIO/ with results.parquet,\n"
                     "regime.txt, regime.json and regime.png; prints the summary table.",
