@@ -102,20 +102,10 @@ class Profile:
 
     def __init__(self, points):
         pts = [(int(t), _check_fraction(as_fraction(f))) for t, f in points]
-        if not pts:
-            raise ValueError("a profile needs at least one point")
-        for (ta, _), (tb, _) in zip(pts, pts[1:]):
-            if tb < ta:
-                raise ValueError(f"profile times decrease ({ta} then {tb})")
-        if pts[0][0] > 0:
-            pts.insert(0, (0, pts[0][1]))
-        elif pts[0][0] < 0:
-            raise ValueError("profile times must be >= 0")
         D = 1
         for _, f in pts:
             D = math.lcm(D, f.denominator)
-        self._build([t for t, _ in pts], [f.numerator * (D // f.denominator) for _, f in pts], D)
-        self._points = pts
+        self._setup([t for t, _ in pts], [f.numerator * (D // f.denominator) for _, f in pts], D)
 
     @classmethod
     def from_numerators(cls, ticks, nums, D: int) -> "Profile":
@@ -126,13 +116,22 @@ class Profile:
         ticks = [int(t) for t in ticks]
         nums = [int(n) for n in nums]
         D = int(D)
-        if not ticks or len(ticks) != len(nums):
-            raise ValueError("a profile needs at least one point (one numerator per tick)")
+        if len(ticks) != len(nums):
+            raise ValueError("a profile needs one numerator per tick")
         if D <= 0:
             raise ValueError("a profile's common denominator must be positive")
         bad = next((n for n in nums if not 0 <= n < D), None)
         if bad is not None:
             raise ValueError(f"a stolen fraction must lie in [0, 1): {bad / D!r}")
+        self = cls.__new__(cls)
+        self._setup(ticks, nums, D)
+        return self
+
+    def _setup(self, ticks: list, nums: list, D: int) -> None:
+        """The checks both constructors make (at least one point, ticks not decreasing, none before 0),
+        a leading (0, f) when the first tick is later, the common denominator reduced, then ``_build``."""
+        if not ticks:
+            raise ValueError("a profile needs at least one point")
         for ta, tb in zip(ticks, ticks[1:]):
             if tb < ta:
                 raise ValueError(f"profile times decrease ({ta} then {tb})")
@@ -141,14 +140,12 @@ class Profile:
             nums.insert(0, nums[0])
         elif ticks[0] < 0:
             raise ValueError("profile times must be >= 0")
-        g = math.gcd(D, *nums)                     # the smallest common denominator, as __init__ has it
+        g = math.gcd(D, *nums)                     # the smallest common denominator
         if g > 1:
             D //= g
             nums = [n // g for n in nums]
-        self = cls.__new__(cls)
         self._build(ticks, nums, D)
         self._points = None
-        return self
 
     def _build(self, ticks: list, num: list, D: int) -> None:
         """Everything P, finish and fraction_at read, from the points as integers ``num[i] / D``."""
@@ -313,39 +310,32 @@ class Profile:
         ta, tb, pa, pb = self._segs[i]
         return Fraction(pa * (tb - ta) + (pb - pa) * (t - ta), self._D * (tb - ta))
 
-    def changes(self, sample: int = 2 * TICKS_PER_SECOND):
-        """(tick, fraction) for the trace: every point, and along a sloped segment a sample every
-        ``sample`` ticks (2 s by default) so that a timeline can draw a ramp."""
-        out = []
-        for (ta, fa), (tb, fb) in zip(self.points, self.points[1:]):
-            out.append((ta, fa))
-            if fb != fa and tb > ta:
-                t = ta + sample
-                while t < tb:
-                    out.append((t, fa + (fb - fa) * Fraction(t - ta, tb - ta)))
-                    t += sample
-        out.append(self.points[-1])
-        return out
-
-    def trace_changes(self, sample: int = 2 * TICKS_PER_SECOND):
-        """``changes(sample)`` with each fraction as the float a ``tloss`` trace record carries, made from
-        the integer numerators (``n / d`` of two ints is the correctly rounded float, as
-        ``float(Fraction(n, d))`` is) without a ``Fraction`` per point."""
+    def _change_values(self, sample: int):
+        """(tick, numerator, denominator) of every point, and along a sloped segment a sample every
+        ``sample`` ticks: what ``changes`` and ``trace_changes`` give, from the integer numerators."""
         ticks, nums, D = self._ticks, self._nums, self._D
-        out = []
-        append = out.append
         for k in range(len(ticks) - 1):
             ta, pa = ticks[k], nums[k]
-            append((ta, pa / D))
+            yield ta, pa, D
             tb, pb = ticks[k + 1], nums[k + 1]
             if pb != pa and tb > ta:
                 L = tb - ta
                 t = ta + sample
                 while t < tb:
-                    append((t, (pa * L + (pb - pa) * (t - ta)) / (D * L)))
+                    yield t, pa * L + (pb - pa) * (t - ta), D * L
                     t += sample
-        append((ticks[-1], nums[-1] / D))
-        return out
+        yield ticks[-1], nums[-1], D
+
+    def changes(self, sample: int = 2 * TICKS_PER_SECOND):
+        """(tick, fraction) for the trace: every point, and along a sloped segment a sample every
+        ``sample`` ticks (2 s by default) so that a timeline can draw a ramp."""
+        return [(t, Fraction(n, d)) for t, n, d in self._change_values(sample)]
+
+    def trace_changes(self, sample: int = 2 * TICKS_PER_SECOND):
+        """``changes(sample)`` with each fraction as the float a ``tloss`` trace record carries (``n / d``
+        of two ints is the correctly rounded float, as ``float(Fraction(n, d))`` is), without a
+        ``Fraction`` per point."""
+        return [(t, n / d) for t, n, d in self._change_values(sample)]
 
     def describe(self) -> str:
         return "profile " + ", ".join(f"{t / TICKS_PER_SECOND:g}s:{float(f) * 100:.4g}%" for t, f in self.points)
