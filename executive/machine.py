@@ -145,17 +145,15 @@ class Machine(Processor, Executive, Waitlist, Restarts, Accounting):
                 groups.append((key, [f]))
         walk = iter(groups)
 
-        def fire(_event):
-            for f in fractions:
-                trace.emit(env._now, "tloss", "TLOSS", f)
-            step()
-
-        def step():
-            nonlocal fractions
+        def push_next():
             nxt = next(walk, None)
             if nxt is not None:
                 key, fractions = nxt
-                heap.push_keyed(env, key, heap.Wake(None, fire))
+                heap.push_keyed(env, key, heap.Wake(fractions, fire))
 
-        fractions = ()
-        step()
+        def fire(event):
+            for f in event._value:
+                trace.emit(env._now, "tloss", "TLOSS", f)
+            push_next()
+
+        push_next()
