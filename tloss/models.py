@@ -32,6 +32,7 @@ its *phase*, ``onset_s`` modulo 2 s.  Without ``onset_s`` (or with 0) the model 
 from __future__ import annotations
 
 import functools
+from fractions import Fraction
 
 from executive.clock import TICKS_PER_MCT, TICKS_PER_SECOND, ms_to_ticks, seconds_to_ticks
 from executive.stealing import Bursts, Constant, Profile, as_fraction, counter_sources, counter_train
@@ -89,33 +90,27 @@ def cdu_offset_model(t: dict):
     """A constant percent plus one counter cycle per CDU count the open-loop offset moves (every update).
     With ``onset_s`` only the percent starts at the onset: the offset's counter cycles are the
     disturbance's, from t = 0."""
-    from guidance.plant.disturbance import CduOffset
-
     c = t["cdu_offset"]
     f = as_fraction(repr(float(t["percent"]))) / 100
     onset = onset_ticks(t)
     key = (float(c["amplitude_deg"]), tuple(float(p) for p in c["periods_s"]), float(c["update_ms"]),
            float(c["until_s"]))
-    if not onset or f == 0:
-        if f == 0:
-            return _cdu_train(*key)
-        offset = CduOffset(c["amplitude_deg"], tuple(c["periods_s"]), c["update_ms"] / 1000.0)
-        cell = ms_to_ticks(c["update_ms"])
-        return counter_train(Constant(f), cell, offset.moves(-(-seconds_to_ticks(c["until_s"]) // cell) + 1))
-    return _add_step(_cdu_train(*key), onset, f)
+    if onset and f:
+        return _add_step(_cdu_train(*key, Fraction(0)), onset, f)
+    return _cdu_train(*key, f)
 
 
 @functools.lru_cache(maxsize=8)
-def _cdu_train(amplitude_deg: float, periods_s: tuple, update_ms: float, until_s: float):
-    """The offset's counter cycles alone (on a zero base), from t = 0 to ``until_s``: the same for every
-    TLOSS level and onset of a study, so a process builds it once (a model is never changed after it is
-    made; ``with_step`` makes a new one)."""
+def _cdu_train(amplitude_deg: float, periods_s: tuple, update_ms: float, until_s: float, base):
+    """The offset's counter cycles from t = 0 to ``until_s`` on the constant ``base``: the same for every
+    TLOSS level and onset of a study on a zero base, so a process builds it once (a model is never changed
+    after it is made; ``with_step`` makes a new one)."""
     from guidance.plant.disturbance import CduOffset
 
     offset = CduOffset(amplitude_deg, periods_s, update_ms / 1000.0)
     cell = ms_to_ticks(update_ms)
     n = -(-seconds_to_ticks(until_s) // cell) + 1
-    return counter_train(Constant(0), cell, offset.moves(n))
+    return counter_train(Constant(base), cell, offset.moves(n))
 
 
 def tloss_percent_label(t: dict):
