@@ -22,7 +22,7 @@ Files in the output directory:
 - ``atlas.parquet``: every run of every cell, one row each (tloss.results schema, with ``onset_s``);
 - ``summary.txt`` / ``summary.json``: per cell the pooled thresholds (``tloss.regime``: the lowest
   level at which some phase / every phase shows an omission, a 01466, a restart, lock-out) and the first
-  level of every alarm code raised (``first_alarms``); ``summary.json`` keeps full precision;
+  level of every alarm code raised (``tloss.regime.first_alarms``); ``summary.json`` keeps full precision;
 - ``atlas.png`` / ``atlas.svg``: those thresholds, one row per cell.
 
 A resumed atlas submits its cells' remaining runs shortest expected time first (``cell_order``: from the
@@ -49,13 +49,13 @@ import time
 from dataclasses import dataclass, field
 from decimal import Decimal
 
+from . import regime as regime_mod
 from . import results, sweep
 from .atomic import write_text
 from .errors import InputError
 from .grid import fmt, parse_grid
 
-__all__ = ["DEFAULT_SCENARIOS", "AtlasSpec", "plan_atlas", "run_atlas", "summary_table", "first_alarms",
-           "cell_order"]
+__all__ = ["DEFAULT_SCENARIOS", "AtlasSpec", "plan_atlas", "run_atlas", "summary_table", "cell_order"]
 
 FORMAT = "lgc-tloss-atlas/1"
 ATLAS = "atlas.json"
@@ -368,29 +368,8 @@ def _finish_cell(c, out_dir, p, *, wall, executor, workers) -> tuple:
     entry = {"revision": c.revision, "scenario": c.scenario, "dir": c.dir, "runs": len(res.rows),
              "ok": n_ok, "failed": len(res.rows) - n_ok, "pooled": res.regime["thresholds"]["pooled"],
              "thresholds": {k: v for k, v in res.regime["thresholds"].items() if k != "pooled"},
-             "first_alarms": first_alarms(res.rows)}
+             "first_alarms": regime_mod.first_alarms(res.rows)}
     return res, entry
-
-
-def first_alarms(rows: list[dict]) -> dict:
-    """Per alarm code raised in some successful run, the lowest TLOSS % at which some run raised it and at
-    which every run of a level did: {code: {"any": %, "all": % or None}}, from the rows' ``alarms``.  It
-    says which alarm each kind of overload begins with (a restart column alone mixes a 31201, a 31210
-    and the DAP's 32000)."""
-    levels: dict[float, list[set]] = {}
-    for r in rows:
-        if r.get("status") != "ok":
-            continue
-        codes = set(str(r.get("alarms") or "").split())
-        levels.setdefault(float(r["tloss_percent"]), []).append(codes)
-    out: dict[str, dict] = {}
-    for t in sorted(levels):
-        runs = levels[t]
-        for code in set().union(*runs):
-            d = out.setdefault(code, {"any": t, "all": None})
-            if d["all"] is None and all(code in c for c in runs):
-                d["all"] = t
-    return dict(sorted(out.items(), key=lambda kv: (kv[1]["any"], kv[0])))
 
 
 def _write_partial_summary(out_dir: str, plan: AtlasPlan, finished: dict) -> None:

@@ -127,6 +127,26 @@ def pooled(lv: list[dict]) -> dict:
     return out
 
 
+def first_alarms(rows: list[dict]) -> dict:
+    """Per alarm code raised in some successful run, as ``pooled`` gives per condition: the lowest TLOSS %
+    at which some run raised it (``any``) and at which every successful run of a level did (``all``, or
+    None), from the rows' ``alarms``; in the order the codes begin.  It says which alarm each kind of
+    overload begins with (a restart column alone mixes a 31201, a 31210 and the DAP's 32000)."""
+    by_level: dict[float, list[set]] = {}
+    for r in rows:
+        if r.get("status") != "ok":
+            continue
+        by_level.setdefault(float(r["tloss_percent"]), []).append(set(str(r.get("alarms") or "").split()))
+    out: dict[str, dict] = {}
+    for t in sorted(by_level):
+        runs = by_level[t]
+        for code in set().union(*runs):
+            d = out.setdefault(code, {"any": t, "all": None})
+            if d["all"] is None and all(code in c for c in runs):
+                d["all"] = t
+    return dict(sorted(out.items(), key=lambda kv: (kv[1]["any"], kv[0])))
+
+
 def thresholds(lv: list[dict]) -> dict:
     return {
         "first_omission": _thresh(lv, lambda l: l["omissions"] > 0, True),

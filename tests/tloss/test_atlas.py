@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from tloss import atlas, sweep
+from tloss import atlas, regime, sweep
 from tloss.cli import main
 from tloss.errors import InputError
 
@@ -143,9 +143,9 @@ def test_first_alarms_by_hand():
             {"status": "ok", "tloss_percent": "12", "alarms": "31210"},
             {"status": "ok", "tloss_percent": "14", "alarms": "01466"},
             {"status": "ok", "tloss_percent": "14", "alarms": None}]
-    assert atlas.first_alarms(rows) == {"31210": {"any": 10.0, "all": 12.0}, "01466": {"any": 12.0, "all": None}}
-    assert list(atlas.first_alarms(rows)) == ["31210", "01466"]          # by the level they begin at
-    assert atlas.first_alarms([]) == {}
+    assert regime.first_alarms(rows) == {"31210": {"any": 10.0, "all": 12.0}, "01466": {"any": 12.0, "all": None}}
+    assert list(regime.first_alarms(rows)) == ["31210", "01466"]          # by the level they begin at
+    assert regime.first_alarms([]) == {}
 
 
 def test_a_cell_is_tabulated_as_soon_as_its_runs_are_in(tmp_path, monkeypatch, capsys):
